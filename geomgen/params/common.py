@@ -1,0 +1,35 @@
+"""Shared pydantic building blocks for the parameter schemas."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from pydantic import BaseModel, ConfigDict, Field
+
+# Every table rejects unknown keys (typos) and non-finite numbers.
+STRICT = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+class Table(BaseModel):
+    """Base of every table in a parameter file."""
+
+    model_config = STRICT
+
+
+Length = Annotated[float, Field(gt=0.0, le=10_000.0)]
+"""A length in mm, 0 < L <= 10 m."""
+
+SmallLength = Annotated[float, Field(ge=0.0, le=100.0)]
+"""A clearance, wall or offset in mm, 0 <= value <= 100."""
+
+Angle = Annotated[float, Field(ge=-360.0, le=360.0)]
+"""An angle in degrees, -360 <= value <= 360."""
+
+
+class OutputSettings(Table):
+    """Tessellation and manufacturing settings shared by every mechanism."""
+
+    tolerance: float = Field(0.01, ge=0.0005, le=1.0,
+                             description="chordal tolerance of sampled curves, mm")
+    kerf: float = Field(0.0, ge=0.0, le=2.0,
+                        description="laser kerf width; DXF outlines grow and holes shrink by kerf/2, mm")

@@ -1,0 +1,79 @@
+"""Schema of the reciprocating clamp pick-up device (seed 001, Liao et al. 2020)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from geomgen.params.common import Length, OutputSettings, SmallLength, Table
+
+
+class Linkage(Table):
+    """Four-bar ABCD with the pick-up arm CE through D."""
+
+    l1: Length = Field(description="crank BC, mm")
+    l2: Length = Field(description="arm segment CD, mm")
+    l3: Length = Field(description="follower AD, mm")
+    l4: Length = Field(description="frame AB, mm")
+    l5: Length = Field(description="pick-up arm CE, mm")
+    theta2: float = Field(ge=-90.0, le=90.0, description="frame AB tilt from the vertical, deg")
+    tray_angle: float = Field(gt=0.0, lt=90.0, description="seedling tray inclination, deg")
+    beta_min: float = Field(ge=0.0, le=90.0, description="smallest allowed transmission angle, deg")
+
+
+class PublishedAngles(Table):
+    """The paper's angle set (Tab. 2); checked for loop closure, never used as a result."""
+
+    phi0: float = Field(ge=-360.0, le=360.0, description="crank angle at pick-up, deg")
+    phi1: float = Field(ge=-360.0, le=360.0, description="crank angle upright, deg")
+    psi0: float = Field(ge=-360.0, le=360.0, description="follower angle at pick-up, deg")
+    psi1: float = Field(ge=-360.0, le=360.0, description="follower angle upright, deg")
+    dx_E: float = Field(description="published horizontal trajectory spacing, mm")
+    dy_E: float = Field(description="published trajectory height, mm")
+
+
+class Effector(Table):
+    """Finger cylinder (SMC MHZ2-20 class) and clamp plates."""
+
+    plate_length: Length = Field(description="clamp plate length, mm")
+    plate_thickness: Length = Field(description="clamp plate thickness, mm")
+    pad: SmallLength = Field(description="soft pad thickness, mm")
+    open_gap: tuple[float, float] = Field(description="cylinder open gap range, mm")
+    closed_gap: tuple[float, float] = Field(description="cylinder closed gap range, mm")
+    bore: Length = Field(description="finger cylinder bore, mm")
+    clamp_force: float = Field(gt=0.0, le=10_000.0, description="theoretical clamp force at supply pressure, N")
+    supply_pressure: float = Field(gt=0.0, le=2.0, description="supply pressure, MPa")
+    drop_stroke: Length = Field(description="cylinder II stroke, mm")
+    fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")
+
+
+class Block(Table):
+    """Rapeseed substrate block seedling."""
+
+    edge: Length = Field(description="cube block edge, mm")
+    stem: Length = Field(description="main stem height, mm")
+    centring_margin: SmallLength = Field(description="least margin each side, mm")
+    mu: float = Field(gt=0.0, le=2.0, description="friction block / thin steel plate")
+    max_squeeze: SmallLength = Field(description="largest allowed squeeze, mm")
+    allowed_clamp_force: float = Field(gt=0.0, le=10_000.0, description="allowed clamp force, N")
+    published_min_clamp_force: float = Field(gt=0.0, description="paper's minimum clamp force, N")
+
+
+class Cycle(Table):
+    """Pneumatic cycle timing."""
+
+    T: float = Field(gt=0.0, le=60.0, description="cycle period, s")
+    return_fraction: float = Field(gt=0.0, lt=1.0, description="return stroke share of the cycle")
+
+
+class PickupParams(Table):
+    """A whole pick-up device parameter file."""
+
+    mechanism: Literal["pickup"]
+    linkage: Linkage
+    published: PublishedAngles
+    effector: Effector
+    block: Block
+    cycle: Cycle
+    output: OutputSettings = OutputSettings()

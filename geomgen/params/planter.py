@@ -1,0 +1,88 @@
+"""Schema of the planetary-gear duckbill planting mechanism (seed 000, Hu et al. 2018)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from geomgen.params.common import Length, OutputSettings, SmallLength, Table
+from geomgen.params.gears import RackSettings
+
+
+class Arm(Table):
+    """Duckbill opening linkage in the arm frame (origin at planet shaft B, x forward, y up)."""
+
+    L1: Length = Field(description="push rod FG length, mm")
+    L2: Length = Field(description="lever CF length, mm")
+    L3: Length = Field(description="CE length, pin E from pivot C, mm")
+    L4: Length = Field(description="back duckbill, pivot C to tip Q, mm")
+    alpha: float = Field(gt=0.0, lt=180.0, description="initial angle of CF to the horizontal, deg")
+    beta: float = Field(gt=-90.0, lt=90.0, description="initial angle of CE to the horizontal, deg")
+    C: tuple[float, float] = Field(description="back duckbill pivot C in the arm frame, mm")
+    D: tuple[float, float] = Field(description="front duckbill pivot D in the arm frame, mm")
+
+
+class PlanterGears(RackSettings):
+    """Sun, idler and planet gears; the planet has the sun's tooth count."""
+
+    z_sun: int = Field(ge=6, le=400, description="sun gear tooth count (fixed)")
+    z_idler: int = Field(ge=6, le=400, description="idler tooth count")
+    z_planet: int = Field(ge=6, le=400, description="planet tooth count")
+    Rd: Length = Field(description="carrier radius, sun centre A to planet shaft B, mm")
+    n_arms: int = Field(2, ge=1, le=4, description="planting arms")
+
+
+class CamLaw(Table):
+    """Roller push-rod motion over one carrier revolution (not published; chosen here)."""
+
+    law: Literal["cycloidal", "poly345", "modified_sine"] = Field(description="motion law")
+    rise_start: float = Field(ge=0.0, lt=360.0, description="rise begins, deg of carrier phase")
+    rise: float = Field(gt=0.0, lt=360.0, description="rise duration, deg")
+    open_dwell: float = Field(ge=0.0, lt=360.0, description="open dwell, deg")
+    ret: float = Field(gt=0.0, lt=360.0, description="return duration, deg")
+    stroke: float = Field(gt=0.0, le=100.0, description="push rod stroke, mm")
+    roller_radius: Length = Field(description="roller radius, mm")
+    base_radius: Length = Field(description="cam base circle radius (pitch curve), mm")
+
+
+class Operation(Table):
+    """Operating points."""
+
+    plants_per_min: float = Field(gt=0.0, le=600.0, description="planting rate, plants/min")
+    spacings: list[Length] = Field(min_length=1, description="plant spacings, mm")
+    depth: Length = Field(description="planting depth, mm")
+    ridge_height: Length = Field(description="ridge height, mm")
+    trajectory_height_min: Length = Field(description="design goal: trajectory height above, mm")
+
+
+class Plug(Table):
+    """The seedling plug (72-cell tray, cucumber)."""
+
+    diameter: Length = Field(description="plug diameter, mm")
+    height: Length = Field(description="plug height, mm")
+    seedling_height: Length = Field(description="mean seedling height, mm")
+    seedling_mass: float = Field(gt=0.0, le=10_000.0, description="mean seedling mass, g")
+
+
+class Duckbill(Table):
+    """Duckbill sheet parts."""
+
+    thickness: Length = Field(description="sheet thickness, mm")
+    width: Length = Field(description="duckbill width across the row plane, mm")
+    plate_thickness: Length = Field(description="arm and lever plate thickness, mm")
+    pin_diameter: Length = Field(description="pin and shaft diameter, mm")
+    fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")
+
+
+class PlanterParams(Table):
+    """A whole planter parameter file."""
+
+    mechanism: Literal["planter"]
+    arm: Arm
+    gear_train: PlanterGears
+    cam: CamLaw
+    operation: Operation
+    plug: Plug
+    duckbill: Duckbill
+    output: OutputSettings = OutputSettings()

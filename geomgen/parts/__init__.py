@@ -1,0 +1,1 @@
+"""Solids: plate parts extruded from 2D profiles with manifold3d."""

@@ -1,0 +1,1 @@
+"""2D profiles: contours with true arcs, involute gears, gear pairs, plates."""

@@ -1,0 +1,128 @@
+"""Closed 2D contours with true arcs (DXF bulges), round holes, and plate profiles.
+
+A contour is a closed sequence of vertices; the bulge at vertex i belongs to the
+segment from vertex i to vertex i+1 (DXF convention: ``tan(angle / 4)``, positive
+counter-clockwise, 0 for a straight segment).  Outer contours run counter-clockwise.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Contour:
+    """A closed contour.
+
+    Attributes:
+        xy: (n, 2) float64 vertices, mm, the last one not repeating the first.
+        bulge: (n,) float64 DXF bulges, one per segment starting at each vertex.
+    """
+
+    xy: np.ndarray
+    bulge: np.ndarray
+
+    def __post_init__(self) -> None:
+        if self.xy.ndim != 2 or self.xy.shape[1] != 2 or len(self.xy) < 2:
+            raise ValueError("a contour needs an (n >= 2, 2) vertex array")
+        if self.bulge.shape != (len(self.xy),):
+            raise ValueError("a contour needs one bulge per vertex")
+
+
+@dataclass(frozen=True)
+class Circle:
+    """A round hole: centre (mm) and radius (mm)."""
+
+    cx: float
+    cy: float
+    r: float
+
+
+@dataclass(frozen=True)
+class PlateProfile:
+    """The 2D shape of a plate part: one outer contour, inner contours and round holes."""
+
+    outer: Contour
+    holes: tuple[Contour, ...] = ()
+    circles: tuple[Circle, ...] = ()
+    label: str = ""
+    extra: dict = field(default_factory=dict, compare=False)
+
+
+def circle_contour(r: float, cx: float = 0.0, cy: float = 0.0) -> Contour:
+    """A full circle as a counter-clockwise contour of two half-circle bulges."""
+    if r <= 0:
+        raise ValueError("radius must be positive")
+    xy = np.array([[cx + r, cy], [cx - r, cy]])
+    return Contour(xy, np.array([1.0, 1.0]))
+
+
+def arc_segments(r: float, sweep: float, tol: float) -> int:
+    """Chords needed so that an arc of radius ``r`` (mm) and ``sweep`` (rad) sags <= ``tol`` (mm)."""
+    if tol <= 0:
+        raise ValueError("tolerance must be positive")
+    if r <= tol:
+        return max(1, math.ceil(abs(sweep) / (math.pi / 2)))
+    step = 2.0 * math.acos(1.0 - tol / r)
+    return max(1, math.ceil(abs(sweep) / step))
+
+
+def bulge_arc(p0: np.ndarray, p1: np.ndarray, bulge: float) -> tuple[np.ndarray, float, float, float]:
+    """Centre, radius, start angle and signed sweep of the arc from p0 to p1 with ``bulge``."""
+    sweep = 4.0 * math.atan(bulge)
+    chord = p1 - p0
+    c = float(np.hypot(*chord))
+    r = c / (2.0 * abs(math.sin(sweep / 2.0)))
+    mid = (p0 + p1) / 2.0
+    # distance from chord midpoint to centre, toward the left of travel for ccw arcs
+    h = r * math.cos(sweep / 2.0) * (1 if bulge > 0 else -1)
+    normal = np.array([-chord[1], chord[0]]) / c
+    centre = mid + normal * h
+    a0 = math.atan2(p0[1] - centre[1], p0[0] - centre[0])
+    return centre, r, a0, sweep
+
+
+def discretize(contour: Contour, tol: float) -> np.ndarray:
+    """The contour as a polygon: (m, 2) vertices, arcs split into chords sagging <= ``tol`` mm."""
+    pts: list[np.ndarray] = []
+    n = len(contour.xy)
+    for i in range(n):
+        p0 = contour.xy[i]
+        b = float(contour.bulge[i])
+        pts.append(p0[None, :])
+        if b != 0.0:
+            p1 = contour.xy[(i + 1) % n]
+            centre, r, a0, sweep = bulge_arc(p0, p1, b)
+            k = arc_segments(r, sweep, tol)
+            a = a0 + sweep * np.arange(1, k) / k
+            pts.append(centre + r * np.column_stack([np.cos(a), np.sin(a)]))
+    return np.vstack(pts)
+
+
+def contour_area(contour: Contour) -> float:
+    """Exact signed area of a contour with its arcs, mm^2 (positive counter-clockwise)."""
+    xy = contour.xy
+    nxt = np.roll(xy, -1, axis=0)
+    area = 0.5 * float(np.sum(xy[:, 0] * nxt[:, 1] - nxt[:, 0] * xy[:, 1]))
+    for p0, p1, b in zip(xy, nxt, contour.bulge):
+        if b != 0.0:
+            _, r, _, sweep = bulge_arc(p0, p1, float(b))
+            area += 0.5 * r * r * (sweep - math.sin(sweep))
+    return area
+
+
+def profile_area(profile: PlateProfile) -> float:
+    """Exact area of a plate profile, mm^2: outer minus holes and circles."""
+    area = abs(contour_area(profile.outer))
+    area -= sum(abs(contour_area(h)) for h in profile.holes)
+    area -= sum(math.pi * c.r * c.r for c in profile.circles)
+    return area
+
+
+def rotate_points(xy: np.ndarray, angle: float) -> np.ndarray:
+    """Rotate (n, 2) points by ``angle`` rad about the origin."""
+    c, s = math.cos(angle), math.sin(angle)
+    return xy @ np.array([[c, s], [-s, c]])
