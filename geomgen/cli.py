@@ -1,0 +1,138 @@
+"""The geomgen command line: generate, check, templates, new.
+
+Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from geomgen import __version__
+from geomgen.params import ParamError
+
+EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID = 0, 1, 2
+
+
+def templates_dir() -> Path:
+    """The folder of bundled templates (``templates/`` beside the package)."""
+    return Path(__file__).resolve().parent.parent / "templates"
+
+
+def _templates() -> dict[str, Path]:
+    return {p.stem: p for p in sorted(templates_dir().glob("*.toml"))}
+
+
+def _describe(path: Path) -> str:
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.startswith("# geomgen parameters:"):
+            return line.split(":", 1)[1].strip()
+    return ""
+
+
+class _Progress:
+    """Stage names on one rewritten stderr line, only on a terminal and without --quiet."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self.width = 0
+
+    def __call__(self, stage: str) -> None:
+        if self.enabled:
+            text = f"geomgen: {stage}"
+            sys.stderr.write("\r" + text.ljust(self.width))
+            sys.stderr.flush()
+            self.width = len(text)
+
+    def done(self) -> None:
+        if self.enabled and self.width:
+            sys.stderr.write("\r" + " " * self.width + "\r")
+            sys.stderr.flush()
+
+
+def _formats(text: str) -> tuple[str, ...]:
+    from geomgen.pipeline import FORMATS
+    items = tuple(dict.fromkeys(s.strip().lower() for s in text.split(",") if s.strip()))
+    bad = [s for s in items if s not in FORMATS]
+    if bad or not items:
+        raise argparse.ArgumentTypeError(f"unknown format {', '.join(bad) or '(none)'}; "
+                                         f"allowed: {', '.join(FORMATS)}")
+    return items
+
+
+def _step(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not 0.001 <= value <= 90.0:
+        raise argparse.ArgumentTypeError(f"{value:g} is out of range; allowed: 0.001 <= step <= 90 deg")
+    return value
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="geomgen",
+        description="Turn a mechanism parameter file into STL, DXF and USD files and a report.",
+        epilog="Exit status: 0 done and clear, 1 interference found, 2 invalid input (nothing written).")
+    ap.add_argument("--version", action="version", version=f"geomgen {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def run_options(p: argparse.ArgumentParser) -> None:
+        p.add_argument("params", type=Path, metavar="PARAMS.toml", help="parameter file")
+        p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default out/<file stem>)")
+        p.add_argument("--step", type=_step, metavar="DEG", default=None,
+                       help="phase step of the interference sweep, deg")
+        p.add_argument("-q", "--quiet", action="store_true", help="no progress on the terminal")
+
+    g = sub.add_parser("generate", help="write every part, the USD stage and the report",
+                       description="Write STL and DXF parts, the USD stage, report.json and report.md.")
+    run_options(g)
+    g.add_argument("--formats", type=_formats, default=("stl", "dxf", "usd"), metavar="LIST",
+                   help="comma-separated subset of stl,dxf,usd (default: all)")
+    c = sub.add_parser("check", help="kinematics and checks only: write the report alone",
+                       description="Compute the mechanism and write report.json and report.md only.")
+    run_options(c)
+    sub.add_parser("templates", help="list the bundled templates",
+                   description="List the bundled parameter templates.")
+    n = sub.add_parser("new", help="print a template to start from",
+                       description="Print a bundled template; redirect it to a file and edit it.")
+    n.add_argument("name", metavar="NAME", help="template name (see 'geomgen templates')")
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    args = _parser().parse_args(argv)
+    if args.command == "templates":
+        for name, path in _templates().items():
+            print(f"{name:<10} {_describe(path)}")
+        return EXIT_OK
+    if args.command == "new":
+        found = _templates()
+        if args.name not in found:
+            print(f"geomgen: error: no template named {args.name!r}; "
+                  f"allowed: {', '.join(found)}", file=sys.stderr)
+            return EXIT_INVALID
+        sys.stdout.write(found[args.name].read_text(encoding="utf-8"))
+        return EXIT_OK
+
+    from geomgen.pipeline import run
+    progress = _Progress(not args.quiet)
+    try:
+        result = run(args.params, args.out,
+                     formats=getattr(args, "formats", ("stl", "dxf", "usd")),
+                     report_only=args.command == "check", progress=progress)
+    except ParamError as exc:
+        progress.done()
+        print(f"geomgen: error: {exc}", file=sys.stderr)
+        return EXIT_INVALID
+    progress.done()
+    report = result.report
+    for w in report.get("warnings", []):
+        print(f"geomgen: warning: {w}", file=sys.stderr)
+    collides = bool(report.get("interference", {}).get("collides", False))
+    if not args.quiet:
+        print(f"{report['mechanism']}: {len(report['files']) + 1} files in {result.out_dir}")
+    return EXIT_INTERFERENCE if collides else EXIT_OK

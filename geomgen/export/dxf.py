@@ -1,0 +1,133 @@
+"""DXF cut profiles for the laser cutter, one file per plate part.
+
+R2000, millimetres ($INSUNITS = 4).  Layer CUT holds only closed LWPOLYLINEs
+(true arcs as bulges) and CIRCLEs for round holes.  Layer ENGRAVE holds the part
+label as glyph outlines, each drawn there and back as an open LWPOLYLINE so that
+it encloses no area: importers that read every layer (OpenSCAD) see no extra
+shape, and no TEXT entity needs a font on the cutter.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+from typing import Iterator
+
+import ezdxf
+import numpy as np
+import shapely
+from matplotlib.font_manager import FontProperties
+from matplotlib.textpath import TextPath
+
+from geomgen.profiles.contour import Contour, PlateProfile, discretize
+
+CUT = "CUT"
+ENGRAVE = "ENGRAVE"
+
+
+@contextlib.contextmanager
+def _fixed_metadata() -> Iterator[None]:
+    """ezdxf writes fixed dates and GUIDs inside this block, so files are byte-identical."""
+    old = ezdxf.options.write_fixed_meta_data_for_testing
+    ezdxf.options.write_fixed_meta_data_for_testing = True
+    try:
+        yield
+    finally:
+        ezdxf.options.write_fixed_meta_data_for_testing = old
+
+
+def kerf_offset(profile: PlateProfile, kerf: float, tol: float) -> PlateProfile:
+    """The profile with outer contours grown and holes shrunk by ``kerf / 2`` (mm).
+
+    Arcs of offset contours become chords within ``tol``; circles stay circles.
+    """
+    if kerf <= 0:
+        return profile
+    half = kerf / 2.0
+
+    def offset(c: Contour, d: float) -> Contour:
+        poly = shapely.Polygon(discretize(c, tol))
+        out = poly.buffer(d, join_style="mitre", mitre_limit=4.0)
+        if out.is_empty or out.geom_type != "Polygon":
+            raise ValueError(f"kerf {kerf} mm closes a contour of {profile.label}")
+        xy = np.asarray(shapely.orient_polygons(out).exterior.coords)[:-1]
+        return Contour(xy, np.zeros(len(xy)))
+
+    circles = []
+    for c in profile.circles:
+        if c.r - half <= 0:
+            raise ValueError(f"kerf {kerf} mm is wider than a hole of {profile.label}")
+        circles.append(type(c)(c.cx, c.cy, c.r - half))
+    return PlateProfile(offset(profile.outer, half), tuple(offset(h, -half) for h in profile.holes),
+                        tuple(circles), profile.label)
+
+
+def _label_strokes(profile: PlateProfile, tol: float) -> list[np.ndarray]:
+    """Glyph outlines of the label, placed inside the part where they fit, mm."""
+    if not profile.label:
+        return []
+    part = shapely.Polygon(discretize(profile.outer, tol),
+                           [discretize(h, tol) for h in profile.holes])
+    for c in profile.circles:
+        part = part.difference(shapely.Point(c.cx, c.cy).buffer(c.r, quad_segs=32))
+    room = part.buffer(-1.0)
+    font = FontProperties(family="DejaVu Sans")
+    x0, y0, x1, y1 = part.bounds
+    for height in (6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5):
+        tp = TextPath((0.0, 0.0), profile.label, size=height, prop=font)
+        ext = tp.get_extents()
+        w, h = ext.width, ext.height
+        for fy in np.linspace(0.5, 0.05, 10):
+            for fx in np.linspace(0.5, 0.05, 10):
+                for sy in (1, -1):
+                    cx = x0 + (x1 - x0) * fx
+                    cy = (y0 + y1) / 2.0 + sy * (y1 - y0) * (0.5 - fy)
+                    box = shapely.box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
+                    if room.contains(box):
+                        dx, dy = cx - w / 2 - ext.x0, cy - h / 2 - ext.y0
+                        return [np.asarray(p) + (dx, dy)
+                                for p in tp.to_polygons(closed_only=True)]
+    return []
+
+
+def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: float = 0.01) -> None:
+    """Write one plate profile as a DXF cut file.
+
+    Args:
+        profile: the part's 2D profile, mm.
+        path: the file to write.
+        kerf: laser kerf width, mm; outer contours grow and holes shrink by half of it.
+        tol: chordal tolerance for contours turned into chords by the kerf offset, mm.
+
+    Raises:
+        ValueError: the kerf closes a contour, or the audit finds an error.
+    """
+    prof = kerf_offset(profile, kerf, tol)
+    with _fixed_metadata():
+        doc = ezdxf.new("R2000")
+        doc.units = ezdxf.units.MM
+        doc.layers.add(CUT, color=1)
+        doc.layers.add(ENGRAVE, color=5)
+        msp = doc.modelspace()
+        for c in (prof.outer, *prof.holes):
+            pts = [(float(x), float(y), float(b)) for (x, y), b in zip(c.xy, c.bulge)]
+            msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": CUT})
+        for c in prof.circles:
+            msp.add_circle((c.cx, c.cy), c.r, dxfattribs={"layer": CUT})
+        for glyph in _label_strokes(profile, tol):
+            if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
+                glyph = glyph[:-1]
+            there_and_back = np.vstack([glyph, glyph[-2::-1]])
+            msp.add_lwpolyline([tuple(map(float, p)) for p in there_and_back],
+                               dxfattribs={"layer": ENGRAVE})
+        auditor = doc.audit()
+        if auditor.has_errors:
+            raise ValueError(f"{path.name}: ezdxf audit found {len(auditor.errors)} errors")
+        with open(path, "wt", encoding="utf-8", newline="\n") as fh:
+            doc.write(fh)
+
+
+def arc_count(profile: PlateProfile) -> int:
+    """Number of bulged (true arc) segments in the profile's contours."""
+    return sum(int(np.count_nonzero(c.bulge)) for c in (profile.outer, *profile.holes))
+

@@ -1,0 +1,109 @@
+"""``report.json`` (the contract in SPEC.md) and the human report (Markdown)."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+from geomgen import __version__
+from geomgen.mechanisms.assembly import Assembly
+
+
+def sha256_file(path: Path) -> str:
+    """Hex sha256 of a file's bytes."""
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
+                files: list[dict[str, str]]) -> dict[str, Any]:
+    """The report.json content.
+
+    Args:
+        assembly: the built mechanism.
+        parameters: the resolved parameter set (defaults filled in).
+        source: the parameter file's name.
+        files: ``{path, kind, part, sha256}`` of every other file written.
+    """
+    return {
+        "geomgen_version": __version__,
+        "mechanism": assembly.mechanism,
+        "source": source,
+        "units": {"length": "mm", "angle": "deg", "time": "s"},
+        "conventions": {
+            "frame": "x forward (travel), y up, z lateral; rotation axes parallel to z; right-handed",
+            "gear_backlash": "circumferential, on the reference pitch circle; each gear of a mesh is thinned by half",
+        },
+        "parameters": parameters,
+        "derived": assembly.derived,
+        "references": assembly.references,
+        "warnings": list(assembly.warnings),
+        "parts": [{"name": p.name, "kind": p.kind, "volume_mm3": p.volume,
+                   "triangles": int(len(p.faces)),
+                   "placement": {"translate_mm": list(assembly.placements[p.name].translate),
+                                 "rotate_z_deg": assembly.placements[p.name].rotate_z}}
+                  for p in assembly.parts],
+        "files": files,
+    }
+
+
+def write_report_json(data: dict[str, Any], path: Path) -> None:
+    """Write ``data`` as indented JSON with a final newline (stable key order)."""
+    path.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, float):
+        return f"{v:.4f}".rstrip("0").rstrip(".")
+    return str(v)
+
+
+def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> None:
+    """Write the human report: gear data, mesh, parts, files and plots.
+
+    Args:
+        data: the report.json content.
+        path: the Markdown file.
+        images: ``(title, relative png path)`` to show.
+    """
+    d = data["derived"]
+    out = [f"# geomgen report: {data['mechanism']}", "",
+           f"From `{data['source']}`, geomgen {data['geomgen_version']}. Units: mm, degrees.", ""]
+    if data["warnings"]:
+        out += ["## Warnings", ""] + [f"- {w}" for w in data["warnings"]] + [""]
+    gears = d.get("gears", {})
+    if gears:
+        keys = list(next(iter(gears.values())).keys())
+        out += ["## Gears", "", "| | " + " | ".join(gears) + " |",
+                "|---|" + "---|" * len(gears)]
+        for k in keys:
+            out.append(f"| {k} | " + " | ".join(_fmt(g[k]) for g in gears.values()) + " |")
+        out.append("")
+    for key, val in d.items():
+        if isinstance(val, dict) and key != "gears":
+            out += [f"## {key.replace('_', ' ')}", "", "| quantity | value |", "|---|---|"]
+            out += [f"| {k} | {_fmt(v)} |" for k, v in val.items()]
+            out.append("")
+    scalars = {k: v for k, v in d.items() if not isinstance(v, dict)}
+    if scalars:
+        out += ["## Other dimensions", "", "| quantity | ours | published |", "|---|---|---|"]
+        for k, v in scalars.items():
+            ref = data["references"].get(k, {})
+            pub = f"{_fmt(ref['published'])} ({ref['source']})" if ref else ""
+            out.append(f"| {k} | {_fmt(v)} | {pub} |")
+        out.append("")
+    out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]
+    out += [f"| {p['name']} | {p['kind']} | {p['volume_mm3']:.1f} | {p['triangles']} |" for p in data["parts"]]
+    out += ["", "## Files", "", "| file | kind | part |", "|---|---|---|"]
+    out += [f"| `{f['path']}` | {f['kind']} | {f['part']} |" for f in data["files"]]
+    out.append("")
+    for title, rel in images:
+        out += [f"## {title}", "", f"![{title}]({rel})", ""]
+    path.write_text("\n".join(out), encoding="utf-8")

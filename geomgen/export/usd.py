@@ -1,0 +1,87 @@
+"""The USD assembly stage: one Xform per part holding its Mesh and a display colour.
+
+Stage unit mm (metersPerUnit 0.001), up axis Y (the machine frame's y is up).
+Each part's placement is a translate op followed by a rotateZ op, never a
+matrix, so that later animation interpolates rigidly.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+from pxr import Gf, Usd, UsdGeom, UsdValidation, Vt
+
+from geomgen.mechanisms.assembly import Assembly
+from geomgen.units import METERS_PER_UNIT
+
+_PRIM_NAME = re.compile(r"[^A-Za-z0-9_]")
+
+
+def prim_path(root: str, part_name: str) -> str:
+    """USD prim path of a part: ``/root/arm1/back_duckbill`` for ``arm1/back_duckbill``."""
+    segs = []
+    for seg in part_name.split("/"):
+        seg = _PRIM_NAME.sub("_", seg)
+        segs.append(seg if seg and not seg[0].isdigit() else "_" + seg)
+    return "/" + "/".join([root, *segs])
+
+
+def build_stage(assembly: Assembly, path: Path) -> Usd.Stage:
+    """Create the stage for ``assembly`` at ``path`` (not yet saved)."""
+    stage = Usd.Stage.CreateNew(str(path))
+    UsdGeom.SetStageMetersPerUnit(stage, METERS_PER_UNIT)
+    UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
+    root = UsdGeom.Xform.Define(stage, "/" + assembly.mechanism)
+    stage.SetDefaultPrim(root.GetPrim())
+    for part in assembly.parts:
+        ppath = prim_path(assembly.mechanism, part.name)
+        for parent in _parents(ppath):
+            if not stage.GetPrimAtPath(parent):
+                UsdGeom.Xform.Define(stage, parent)
+        xf = UsdGeom.Xform.Define(stage, ppath)
+        place = assembly.placements[part.name]
+        xf.AddTranslateOp().Set(Gf.Vec3d(*place.translate))
+        xf.AddRotateZOp().Set(float(place.rotate_z))
+        mesh = UsdGeom.Mesh.Define(stage, ppath + "/mesh")
+        pts = np.ascontiguousarray(part.vertices, dtype=np.float32)
+        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(pts))
+        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(part.faces), 3, dtype=np.int32)))
+        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(
+            np.ascontiguousarray(part.faces.ravel(), dtype=np.int32)))
+        mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+        mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
+        mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*part.color)]))
+        mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
+    return stage
+
+
+def _parents(path: str) -> list[str]:
+    segs = path.strip("/").split("/")
+    return ["/" + "/".join(segs[:i]) for i in range(2, len(segs))]
+
+
+def validation_errors(stage: Usd.Stage) -> list[str]:
+    """Errors from every registered ``pxr.UsdValidation`` validator (warnings are left out)."""
+    registry = UsdValidation.ValidationRegistry()
+    ctx = UsdValidation.ValidationContext(registry.GetOrLoadAllValidators())
+    errors = ctx.Validate(stage)
+    return [e.GetMessage() for e in errors
+            if e.GetType() == UsdValidation.ValidationErrorType.Error]
+
+
+def write_usd(assembly: Assembly, path: Path) -> None:
+    """Write the assembly stage to ``path`` (``.usda``), validated.
+
+    Raises:
+        ValueError: a USD validator reports an error.
+    """
+    stage = build_stage(assembly, path)
+    errors = validation_errors(stage)
+    if errors:
+        raise ValueError(f"{path.name}: USD validation errors: {'; '.join(errors[:5])}")
+    stage.GetRootLayer().Save()
+

@@ -1,0 +1,1 @@
+"""Mechanisms: each module turns validated parameters into parts, placements and derived data."""
