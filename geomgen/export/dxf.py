@@ -1,7 +1,7 @@
 """DXF cut profiles for the laser cutter, one file per plate part.
 
 R2000, millimetres ($INSUNITS = 4).  Layer CUT holds only closed LWPOLYLINEs
-(true arcs as bulges) and CIRCLEs for round holes.  Layer ENGRAVE holds the part
+(true arcs as bulges) and CIRCLEs for round holes and round outlines.  Layer ENGRAVE holds the part
 label as glyph outlines, each drawn there and back as an open LWPOLYLINE so that
 it encloses no area: importers that read every layer (OpenSCAD) see no extra
 shape, and no TEXT entity needs a font on the cutter.
@@ -19,7 +19,7 @@ import shapely
 from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import TextPath
 
-from geomgen.profiles.contour import Contour, PlateProfile, discretize
+from geomgen.profiles.contour import Contour, PlateProfile, as_circle, circle_contour, discretize
 
 CUT = "CUT"
 ENGRAVE = "ENGRAVE"
@@ -46,6 +46,11 @@ def kerf_offset(profile: PlateProfile, kerf: float, tol: float) -> PlateProfile:
     half = kerf / 2.0
 
     def offset(c: Contour, d: float) -> Contour:
+        circle = as_circle(c)
+        if circle is not None:
+            if circle.r + d <= 0:
+                raise ValueError(f"kerf {kerf} mm closes a contour of {profile.label}")
+            return circle_contour(circle.r + d, circle.cx, circle.cy)
         poly = shapely.Polygon(discretize(c, tol))
         out = poly.buffer(d, join_style="mitre", mitre_limit=4.0)
         if out.is_empty or out.geom_type != "Polygon":
@@ -110,6 +115,10 @@ def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: floa
         doc.layers.add(ENGRAVE, color=5)
         msp = doc.modelspace()
         for c in (prof.outer, *prof.holes):
+            circle = as_circle(c)
+            if circle is not None:   # a round contour is cut as a CIRCLE: every reader gets it exact
+                msp.add_circle((circle.cx, circle.cy), circle.r, dxfattribs={"layer": CUT})
+                continue
             pts = [(float(x), float(y), float(b)) for (x, y), b in zip(c.xy, c.bulge)]
             msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": CUT})
         for c in prof.circles:

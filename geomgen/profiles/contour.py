@@ -60,6 +60,14 @@ def circle_contour(r: float, cx: float = 0.0, cy: float = 0.0) -> Contour:
     return Contour(xy, np.array([1.0, 1.0]))
 
 
+def as_circle(contour: Contour) -> Circle | None:
+    """The circle a contour traces, if it is one full circle (two half-circle bulges), else None."""
+    if len(contour.xy) != 2 or not np.allclose(np.abs(contour.bulge), 1.0) or contour.bulge[0] != contour.bulge[1]:
+        return None
+    (x0, y0), (x1, y1) = contour.xy
+    return Circle((x0 + x1) / 2.0, (y0 + y1) / 2.0, math.hypot(x1 - x0, y1 - y0) / 2.0)
+
+
 def arc_segments(r: float, sweep: float, tol: float) -> int:
     """Chords needed so that an arc of radius ``r`` (mm) and ``sweep`` (rad) sags <= ``tol`` (mm)."""
     if tol <= 0:

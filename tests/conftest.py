@@ -1,0 +1,31 @@
+"""Shared fixtures: the bundled templates and one generated seed-meter output."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from geomgen.pipeline import run
+
+ROOT = Path(__file__).resolve().parent.parent
+TEMPLATES = ROOT / "templates"
+
+
+@pytest.fixture(scope="session")
+def seedmeter_toml() -> Path:
+    return TEMPLATES / "seedmeter.toml"
+
+
+@pytest.fixture(scope="session")
+def seedmeter_out(tmp_path_factory, seedmeter_toml) -> Path:
+    """The seed-meter template generated once into a temporary folder."""
+    out = tmp_path_factory.mktemp("gen") / "seedmeter"
+    run(seedmeter_toml, out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def seedmeter_report(seedmeter_out) -> dict:
+    return json.loads((seedmeter_out / "report.json").read_text())

@@ -1,0 +1,86 @@
+"""Every STL reloads watertight with the volume of its analytic solid."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import trimesh
+
+from geomgen.mechanisms import seedmeter
+from geomgen.params import load_params
+from geomgen.profiles.contour import profile_area
+
+from conftest import TEMPLATES
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_params(TEMPLATES / "seedmeter.toml")
+
+
+@pytest.fixture(scope="module")
+def assembly(params):
+    return seedmeter.build(params)
+
+
+def test_part_names_are_unique(assembly):
+    names = [p.name for p in assembly.parts]
+    assert len(names) == len(set(names)) == 6
+    assert set(assembly.placements) == set(names)
+
+
+def test_every_stl_reloads_watertight_with_analytic_volume(seedmeter_out, assembly):
+    for part in assembly.parts:
+        mesh = trimesh.load_mesh(seedmeter_out / "stl" / f"{part.name}.stl", process=True)
+        assert mesh.is_watertight, part.name
+        assert mesh.is_winding_consistent, part.name
+        analytic = profile_area(part.profile) * part.thickness
+        assert mesh.volume > 0
+        assert mesh.volume == pytest.approx(analytic, rel=0.005), part.name
+
+
+def test_carrier_volume_closed_form(seedmeter_out, params):
+    cr, gt = params.carrier, params.gear_train
+    holes = (cr.sun_shaft_bore + cr.fit_clearance) ** 2 + gt.N * (cr.planet_shaft_bore + cr.fit_clearance) ** 2
+    expected = math.pi * (cr.outer_radius ** 2 - holes / 4.0) * cr.thickness
+    mesh = trimesh.load_mesh(seedmeter_out / "stl" / "carrier_plate.stl")
+    assert mesh.volume == pytest.approx(expected, rel=0.005)
+
+
+def test_gear_volume_between_root_and_tip_discs(assembly, params):
+    gt = params.gear_train
+    sun = next(p for p in assembly.parts if p.name == "sun_gear")
+    bore = math.pi * (gt.sun_bore / 2) ** 2
+    rf, ra = gt.m * (gt.Z1 / 2 - gt.hf), gt.m * (gt.Z1 / 2 + gt.ha)
+    area = sun.volume / gt.b
+    assert math.pi * rf ** 2 - bore < area < math.pi * ra ** 2 - bore
+    # about half the annulus between root and tip is tooth
+    tooth_share = (area + bore - math.pi * rf ** 2) / (math.pi * (ra ** 2 - rf ** 2))
+    assert 0.4 < tooth_share < 0.6
+
+
+def test_planets_mesh_the_sun_without_overlap(assembly):
+    import manifold3d as m3d
+    import numpy as np
+
+    def placed(name):
+        part = next(p for p in assembly.parts if p.name == name)
+        mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
+                        tri_verts=np.asarray(part.faces, dtype=np.uint32))
+        m = assembly.placements[name].matrix()
+        return m3d.Manifold(mesh).transform(m[:3, :])
+
+    sun = placed("sun_gear")
+    for i in range(1, 5):
+        overlap = (sun ^ placed(f"planet_gear_{i}")).volume()
+        assert overlap < 1e-6, i
+    # the same check sees a planet turned half a pitch, tooth on tooth
+    from dataclasses import replace
+    name = "planet_gear_2"
+    place = assembly.placements[name]
+    assembly.placements[name] = replace(place, rotate_z=place.rotate_z + 180.0 / 39)
+    try:
+        assert (sun ^ placed(name)).volume() > 10.0
+    finally:
+        assembly.placements[name] = place
