@@ -102,3 +102,21 @@ def test_rerun_replaces_own_folder(tmp_path):
 def test_bad_formats_and_step():
     assert geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--formats", "obj").returncode == 2
     assert geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--step", "0").returncode == 2
+
+
+def test_small_tooth_counts_warn_about_undercut(tmp_path):
+    text = (TEMPLATES / "seedmeter.toml").read_text()
+    for old, new in (("Z1 = 39 ", "Z1 = 12 "), ("Z2 = 39 ", "Z2 = 12 "), ("R1 = 78.0 ", "R1 = 24.0 "),
+                     ("sun_bore = 20.0 ", "sun_bore = 8.0 "), ("planet_bore = 24.0 ", "planet_bore = 8.0 "),
+                     ("outer_radius = 100.0 ", "outer_radius = 36.0 "),
+                     ("sun_shaft_bore = 20.0 ", "sun_shaft_bore = 8.0 "),
+                     ("planet_shaft_bore = 24.0 ", "planet_shaft_bore = 8.0 ")):
+        assert old in text
+        text = text.replace(old, new, 1)
+    small = tmp_path / "small.toml"
+    small.write_text(text)
+    r = geomgen("generate", str(small), "--out", str(tmp_path / "o"), "--formats", "stl")
+    assert r.returncode == 0, r.stderr
+    assert "undercut" in r.stderr
+    report = (tmp_path / "o" / "report.json").read_text()
+    assert '"undercut": true' in report

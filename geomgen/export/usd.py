@@ -44,19 +44,31 @@ def build_stage(assembly: Assembly, path: Path) -> Usd.Stage:
         place = assembly.placements[part.name]
         xf.AddTranslateOp().Set(Gf.Vec3d(*place.translate))
         xf.AddRotateZOp().Set(float(place.rotate_z))
-        mesh = UsdGeom.Mesh.Define(stage, ppath + "/mesh")
+        # named after the part, so importers that fold the Xform into one object keep the name
+        mesh = UsdGeom.Mesh.Define(stage, f"{ppath}/{ppath.rsplit('/', 1)[1]}_mesh")
         pts = np.ascontiguousarray(part.vertices, dtype=np.float32)
         mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(pts))
         mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(part.faces), 3, dtype=np.int32)))
         mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(
             np.ascontiguousarray(part.faces.ravel(), dtype=np.int32)))
         mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+        # flat faces: face-varying normals, so viewers do not smooth across sharp edges
+        mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.repeat(_face_normals(pts, part.faces), 3, axis=0)))
+        mesh.SetNormalsInterpolation(UsdGeom.Tokens.faceVarying)
         mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
         mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*part.color)]))
         mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
     return stage
+
+
+def _face_normals(pts: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Unit normals (k, 3) float32 of counter-clockwise triangles."""
+    tri = pts[faces].astype(np.float64)
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+    return np.ascontiguousarray(n, dtype=np.float32)
 
 
 def _parents(path: str) -> list[str]:
