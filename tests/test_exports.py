@@ -109,6 +109,7 @@ def test_report_contract_and_hashes(seedmeter_out, seedmeter_report):
     assert r["parameters"]["output"]["tolerance"] == 0.01       # defaults filled in
     mesh = r["derived"]["sun_planet_mesh"]
     assert 1.2 < mesh["contact_ratio"] < 2.0
+    assert mesh["backlash_mm"] < mesh["backlash_of_sampled_profiles_mm"] < mesh["backlash_mm"] + 0.022
     kinds = {f["kind"] for f in r["files"]}
     assert {"stl", "dxf", "usd", "report"} <= kinds
     for f in r["files"]:

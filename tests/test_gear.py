@@ -6,15 +6,12 @@ import math
 
 import numpy as np
 import pytest
-import shapely
-from shapely import affinity
-
 from geomgen.params import GeometryError
 from geomgen.profiles.contour import discretize
 from geomgen.profiles.gear import (GearSpec, flank_half_angle, gear_outline, half_tooth,
                                    involute_points, min_teeth_without_undercut, radii)
-from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, mesh_rotation,
-                                       working_centre_distance)
+from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
+                                       mesh_rotation, overlap_area, working_centre_distance)
 
 A20 = math.radians(20.0)
 SUN = GearSpec(m=2.0, z=39, alpha=A20, thinning=0.05)
@@ -100,49 +97,30 @@ def test_centre_distance_must_close():
     assert working_centre_distance(c, c) > 78.0 + 0.9
 
 
-def _polygon(g: GearSpec, tol: float, centre=(0.0, 0.0), turn=0.0) -> shapely.Polygon:
-    c, _ = gear_outline(g, tol)
-    poly = shapely.Polygon(discretize(c, tol))
-    poly = affinity.rotate(poly, turn, origin=(0, 0), use_radians=True)
-    return affinity.translate(poly, *centre)
-
-
-def _overlap(a, g2, tol, a_dist, turn) -> float:
-    return a.intersection(_polygon(g2, tol, (a_dist, 0.0), turn)).area
-
-
-def _contact_turn(a, g2, tol, dist, start, direction) -> float:
-    lo, hi = start, start + direction * (2 * math.pi / g2.z) / 2
-    assert _overlap(a, g2, tol, dist, lo) == 0.0
-    assert _overlap(a, g2, tol, dist, hi) > 0.0
-    for _ in range(40):
-        mid = (lo + hi) / 2
-        if _overlap(a, g2, tol, dist, mid) > 0.0:
-            hi = mid
-        else:
-            lo = mid
-    return lo
-
-
 @pytest.mark.parametrize("z1, z2, backlash", [(39, 39, 0.10), (17, 31, 0.20)])
 def test_meshed_gears_do_not_overlap_and_backlash_measures(z1, z2, backlash):
     tol = 0.001
     g1 = GearSpec(m=2.0, z=z1, alpha=A20, thinning=backlash / 2)
     g2 = GearSpec(m=2.0, z=z2, alpha=A20, thinning=backlash / 2)
     a = working_centre_distance(g1, g2)
-    p1 = _polygon(g1, tol)
     nominal = mesh_rotation(z1, 0.0, z2, 0.0)
-    assert _overlap(p1, g2, tol, a, nominal) == 0.0
-    plus = _contact_turn(p1, g2, tol, a, nominal, +1)
-    minus = _contact_turn(p1, g2, tol, a, nominal, -1)
-    measured = (plus - minus) * radii(g2).r
-    assert measured == pytest.approx(backlash, abs=0.005)
+    assert overlap_area(g1, g2, a, nominal, tol) == 0.0
+    # turned by the backlash, the teeth overlap
+    assert overlap_area(g1, g2, a, nominal + 1.2 * backlash / radii(g2).r, tol) > 0.0
+    assert measure_backlash(g1, g2, a, tol) == pytest.approx(backlash, abs=0.005)
+
+
+def test_chords_add_backlash_within_the_tolerance():
+    g = GearSpec(m=2.0, z=39, alpha=A20, thinning=0.05)
+    coarse = measure_backlash(g, g, 78.0, 0.01)
+    # chords lie inside the flanks: at most 2 tol / cos(alpha) more than stated
+    assert 0.1 < coarse <= 0.1 + 2 * 0.01 / math.cos(A20)
 
 
 def test_gears_without_backlash_bind_and_inverted_mesh_overlaps():
-    tol = 0.002
     g = GearSpec(m=2.0, z=39, alpha=A20)
-    p1 = _polygon(g, tol)
     nominal = mesh_rotation(39, 0.0, 39, 0.0)
     # half a pitch off puts tooth against tooth: the check can fail
-    assert _overlap(p1, g, tol, 78.0, nominal + math.pi / 39) > 1.0
+    assert overlap_area(g, g, 78.0, nominal + math.pi / 39, 0.002) > 1.0
+    with pytest.raises(ValueError, match="overlap"):
+        measure_backlash(g, GearSpec(m=2.0, z=39, alpha=A20, thinning=-0.2), 78.0, 0.002)

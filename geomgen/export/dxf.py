@@ -82,8 +82,8 @@ def _label_strokes(profile: PlateProfile, tol: float) -> list[np.ndarray]:
         tp = TextPath((0.0, 0.0), profile.label, size=height, prop=font)
         ext = tp.get_extents()
         w, h = ext.width, ext.height
-        for fy in np.linspace(0.5, 0.05, 10):
-            for fx in np.linspace(0.5, 0.05, 10):
+        for fx in np.linspace(0.5, 0.05, 10):       # centred across first, then toward an edge
+            for fy in np.linspace(0.5, 0.05, 10):
                 for sy in (1, -1):
                     cx = x0 + (x1 - x0) * fx
                     cy = (y0 + y1) / 2.0 + sy * (y1 - y0) * (0.5 - fy)

@@ -16,7 +16,8 @@ from geomgen.params.seedmeter import SeedMeterParams
 from geomgen.parts.solid import extrude_plate
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
 from geomgen.profiles.gear import GearSpec, gear_outline, min_teeth_without_undercut, radii
-from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation, working_pressure_angle
+from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
+                                       mesh_rotation, working_pressure_angle)
 
 SUN_COLOR = (0.62, 0.64, 0.68)
 PLANET_COLOR = (0.20, 0.45, 0.80)
@@ -128,6 +129,8 @@ def build(p: SeedMeterParams) -> Assembly:
             "working_pressure_angle_deg": math.degrees(aw),
             "contact_ratio": contact_ratio(sun, planet),
             "backlash_mm": gt.backlash,
+            # what the sampled outlines give: chords lie inside the flanks, adding up to ~2 tol
+            "backlash_of_sampled_profiles_mm": measure_backlash(sun, planet, gt.R1, tol),
             "planet_speed_ratio": 1.0 + gt.Z1 / gt.Z2,
         },
         "carrier_radius_mm": gt.R1,

@@ -75,3 +75,58 @@ def mesh_rotation(z1: int, theta1: float, z2: int, psi: float) -> float:
     """
     f1 = ((psi - theta1) * z1 / (2.0 * math.pi)) % 1.0
     return psi + math.pi - (2.0 * math.pi / z2) * (0.5 - f1)
+
+
+def _gear_polygon(g: GearSpec, tol: float):
+    import shapely
+
+    from geomgen.profiles.contour import discretize
+    from geomgen.profiles.gear import gear_outline
+
+    return shapely.Polygon(discretize(gear_outline(g, tol)[0], tol))
+
+
+def overlap_area(g1: GearSpec, g2: GearSpec, a: float, turn2: float, tol: float) -> float:
+    """Overlap area (mm^2) of the sampled outlines: gear 1 at the origin, unturned; gear 2 at
+    (a, 0) turned by ``turn2`` rad.  Zero when the teeth clear."""
+    from shapely import affinity
+
+    p2 = affinity.translate(affinity.rotate(_gear_polygon(g2, tol), turn2, origin=(0, 0),
+                                            use_radians=True), a, 0.0)
+    return _gear_polygon(g1, tol).intersection(p2).area
+
+
+def measure_backlash(g1: GearSpec, g2: GearSpec, a: float, tol: float, *,
+                     iterations: int = 40) -> float:
+    """Circumferential backlash (mm, on gear 2's reference pitch circle) of the sampled outlines.
+
+    Gear 1 is held; gear 2 is turned both ways from its mesh phase until its teeth touch
+    (bisection on the overlap area).  This is the backlash of the cut part, chords included.
+
+    Raises:
+        ValueError: the gears overlap at the mesh phase.
+    """
+    import shapely
+    from shapely import affinity
+
+    p1 = _gear_polygon(g1, tol)
+    base = _gear_polygon(g2, tol)
+
+    def overlaps(turn: float) -> bool:
+        p2 = affinity.translate(affinity.rotate(base, turn, origin=(0, 0), use_radians=True), a, 0.0)
+        return shapely.intersection(p1, p2).area > 0.0
+
+    nominal = mesh_rotation(g1.z, 0.0, g2.z, 0.0)
+    if overlaps(nominal):
+        raise ValueError("the gears overlap at their mesh phase")
+    ends = []
+    for direction in (1.0, -1.0):
+        lo, hi = nominal, nominal + direction * math.pi / g2.z
+        for _ in range(iterations):
+            mid = (lo + hi) / 2.0
+            if overlaps(mid):
+                hi = mid
+            else:
+                lo = mid
+        ends.append(lo)
+    return (ends[0] - ends[1]) * radii(g2).r
