@@ -28,13 +28,18 @@ def test_openscad_imports_dxf_without_warning(seedmeter_out, tmp_path):
 
 
 @pytest.mark.skipif(shutil.which("prusa-slicer") is None, reason="prusa-slicer not installed")
-def test_prusaslicer_slices_stl(seedmeter_out, tmp_path):
+def test_prusaslicer_reads_manifold_and_slices(seedmeter_out, tmp_path):
     stl = seedmeter_out / "stl" / "sun_gear.stl"
+    info = subprocess.run(["prusa-slicer", "--info", str(stl)], capture_output=True, text=True, timeout=300)
+    assert info.returncode == 0, info.stderr
+    fields = dict(line.split(" = ", 1) for line in info.stdout.splitlines() if " = " in line)
+    assert fields["manifold"].strip() == "yes"
+    assert int(fields["number_of_parts"]) == 1
+    assert float(fields["volume"]) == pytest.approx(trimesh.load_mesh(stl).volume, rel=1e-4)
     gcode = tmp_path / "sun.gcode"
     r = subprocess.run(["prusa-slicer", "--export-gcode", "--output", str(gcode), str(stl)],
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "repair" not in (r.stdout + r.stderr).lower() or "0 " in r.stdout
     assert gcode.stat().st_size > 10_000
 
 
