@@ -1,18 +1,20 @@
 """The geomgen command line: generate, check, templates, new.
 
-Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written.
+Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written;
+3 internal error (a bug in geomgen), nothing written.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 from pathlib import Path
 
 from geomgen import __version__
 from geomgen.params import ParamError
 
-EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID = 0, 1, 2
+EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def templates_dir() -> Path:
@@ -75,7 +77,8 @@ def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="geomgen",
         description="Turn a mechanism parameter file into STL, DXF and USD files and a report.",
-        epilog="Exit status: 0 done and clear, 1 interference found, 2 invalid input (nothing written).")
+        epilog="Exit status: 0 done and clear, 1 interference found, 2 invalid input (nothing written), "
+               "3 internal error.")
     ap.add_argument("--version", action="version", version=f"geomgen {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -128,6 +131,12 @@ def main(argv: list[str] | None = None) -> int:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)
         return EXIT_INVALID
+    except Exception:     # not 1: that status means interference
+        progress.done()
+        traceback.print_exc()
+        print("geomgen: internal error (a bug in geomgen, not in your file); nothing was written",
+              file=sys.stderr)
+        return EXIT_INTERNAL
     progress.done()
     report = result.report
     for w in report.get("warnings", []):

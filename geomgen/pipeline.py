@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Callable
 
 from geomgen.export import folder
-from geomgen.export.dxf import write_dxf
+from geomgen.export.dxf import KerfError, write_dxf
 from geomgen.export.plots import plot_gear_mesh
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
@@ -91,6 +91,9 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                            source=Path(params_path).name, progress=progress)
         folder.commit(tmp, target)
+    except ParamError as exc:
+        folder.abort(tmp)
+        raise exc.with_file(name) from None
     except BaseException:
         folder.abort(tmp)
         raise
@@ -119,7 +122,10 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                 continue
             progress(f"DXF {part.name}")
             rel = f"dxf/{safe_name(part.name)}.dxf"
-            write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)
+            try:
+                write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)
+            except KerfError as exc:
+                raise ParamError(str(exc), key="output.kerf") from None
             record(rel, "dxf", part.name)
     if "usd" in formats:
         progress("USD stage")

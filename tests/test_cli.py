@@ -120,3 +120,14 @@ def test_small_tooth_counts_warn_about_undercut(tmp_path):
     assert "undercut" in r.stderr
     report = (tmp_path / "o" / "report.json").read_text()
     assert '"undercut": true' in report
+
+
+def test_kerf_that_closes_a_hole_is_refused(tmp_path):
+    text = (TEMPLATES / "seedmeter.toml").read_text()
+    text = text.replace("sun_bore = 20.0 ", "sun_bore = 1.5 ", 1).replace("kerf = 0.0 ", "kerf = 1.8 ", 1)
+    bad = tmp_path / "kerf.toml"
+    bad.write_text(text)
+    r = geomgen("generate", str(bad), "--out", str(tmp_path / "o"))
+    assert r.returncode == 2, r.stderr
+    assert "kerf.toml" in r.stderr and "output.kerf" in r.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["kerf.toml"]

@@ -25,6 +25,10 @@ CUT = "CUT"
 ENGRAVE = "ENGRAVE"
 
 
+class KerfError(ValueError):
+    """The kerf offset closes a contour or a hole."""
+
+
 @contextlib.contextmanager
 def _fixed_metadata() -> Iterator[None]:
     """ezdxf writes fixed dates and GUIDs inside this block, so files are byte-identical."""
@@ -49,19 +53,19 @@ def kerf_offset(profile: PlateProfile, kerf: float, tol: float) -> PlateProfile:
         circle = as_circle(c)
         if circle is not None:
             if circle.r + d <= 0:
-                raise ValueError(f"kerf {kerf} mm closes a contour of {profile.label}")
+                raise KerfError(f"kerf {kerf} mm closes a contour of {profile.label}")
             return circle_contour(circle.r + d, circle.cx, circle.cy)
         poly = shapely.Polygon(discretize(c, tol))
         out = poly.buffer(d, join_style="mitre", mitre_limit=4.0)
         if out.is_empty or out.geom_type != "Polygon":
-            raise ValueError(f"kerf {kerf} mm closes a contour of {profile.label}")
+            raise KerfError(f"kerf {kerf} mm closes a contour of {profile.label}")
         xy = np.asarray(shapely.orient_polygons(out).exterior.coords)[:-1]
         return Contour(xy, np.zeros(len(xy)))
 
     circles = []
     for c in profile.circles:
         if c.r - half <= 0:
-            raise ValueError(f"kerf {kerf} mm is wider than a hole of {profile.label}")
+            raise KerfError(f"kerf {kerf} mm is wider than a hole of {profile.label}")
         circles.append(type(c)(c.cx, c.cy, c.r - half))
     return PlateProfile(offset(profile.outer, half), tuple(offset(h, -half) for h in profile.holes),
                         tuple(circles), profile.label)
@@ -105,7 +109,8 @@ def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: floa
         tol: chordal tolerance for contours turned into chords by the kerf offset, mm.
 
     Raises:
-        ValueError: the kerf closes a contour, or the audit finds an error.
+        KerfError: the kerf closes a contour or a hole.
+        ValueError: the audit finds an error.
     """
     prof = kerf_offset(profile, kerf, tol)
     with _fixed_metadata():
