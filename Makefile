@@ -13,9 +13,12 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
 	touch $(STAMP)
 
+# exit status 1 means "generated, interference found": the report says where
 demo: $(STAMP)
 	@for t in $(DEMO_TEMPLATES); do \
-		$(BIN)/geomgen generate templates/$$t.toml || exit $$?; \
+		$(BIN)/geomgen generate templates/$$t.toml; rc=$$?; \
+		if [ $$rc -eq 1 ]; then echo "$$t: interference found, see out/$$t/report.md"; \
+		elif [ $$rc -ne 0 ]; then exit $$rc; fi; \
 	done
 
 test: $(STAMP)

@@ -86,7 +86,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("params", type=Path, metavar="PARAMS.toml", help="parameter file")
         p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default out/<file stem>)")
         p.add_argument("--step", type=_step, metavar="DEG", default=None,
-                       help="phase step of the interference sweep, deg")
+                       help="phase step of the interference sweep, deg (default: output.sweep_step)")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress on the terminal")
 
     g = sub.add_parser("generate", help="write every part, the USD stage and the report",
@@ -126,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         result = run(args.params, args.out,
                      formats=getattr(args, "formats", ("stl", "dxf", "usd")),
-                     report_only=args.command == "check", progress=progress)
+                     report_only=args.command == "check", step_deg=args.step, progress=progress)
     except ParamError as exc:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)

@@ -8,7 +8,10 @@ from typing import Callable
 
 from geomgen.export import folder
 from geomgen.export.dxf import KerfError, write_dxf
-from geomgen.export.plots import plot_gear_mesh
+import numpy as np
+
+from geomgen.export.plots import plot_clearances, plot_gear_mesh, plot_seedmeter_paths
+from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
 from geomgen.export.usd import write_usd
@@ -62,7 +65,8 @@ class Result:
 
 
 def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, ...] = FORMATS,
-        report_only: bool = False, progress: Progress = _quiet) -> Result:
+        report_only: bool = False, step_deg: float | None = None,
+        progress: Progress = _quiet) -> Result:
     """Generate every output of a parameter file into ``out_dir``.
 
     Args:
@@ -70,6 +74,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         out_dir: the output folder; default ``out/<file stem>``.
         formats: which of ``stl``, ``dxf``, ``usd`` to write.
         report_only: write only report.json and report.md (``geomgen check``).
+        step_deg: phase step of the interference sweep; default the file's ``output.sweep_step``.
         progress: called with a stage name as the run goes.
 
     Raises:
@@ -83,13 +88,18 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     except ParamError as exc:
         raise exc.with_file(name) from None
     target = Path(out_dir) if out_dir is not None else Path("out") / Path(params_path).stem
+    step = float(step_deg if step_deg is not None else params.output.sweep_step)
+    phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
+    progress("interference sweep")
+    results = sweep(assembly, phases, curve_every=0, progress=progress)
     try:
         tmp = folder.begin(target)
     except ParamError as exc:
         raise exc.with_file(name) from None
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
-                           source=Path(params_path).name, progress=progress)
+                            source=Path(params_path).name, progress=progress,
+                            results=results, phases=phases)
         folder.commit(tmp, target)
     except ParamError as exc:
         folder.abort(tmp)
@@ -100,8 +110,22 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     return Result(target, report)
 
 
+def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) -> dict:
+    """Animation phases, real-time period, and the colliding parts' colour and markers."""
+    frames = np.linspace(0.0, assembly.cycle_deg, 181)
+    period = assembly.metrics.get("cycle_period_s", 1.0)
+    colliding = {n: (1.0, 0.1, 0.1) for r in results if r.collides for n in (r.a, r.b)}
+    markers = []
+    for r in results:
+        if r.collides and r.point is not None:
+            index = int(np.argmin(np.abs(frames - r.phase_deg)))
+            markers.append({"name": f"{r.a} x {r.b}", "point": r.point, "phase_deg": r.phase_deg,
+                            "index": index})
+    return {"phases_deg": frames, "period_s": period, "colliding": colliding, "markers": markers}
+
+
 def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...],
-               source: str, progress: Progress) -> dict:
+               source: str, progress: Progress, results: list[PairResult], phases: np.ndarray) -> dict:
     tol = params.output.tolerance
     files: list[dict[str, str]] = []
 
@@ -118,7 +142,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     if "dxf" in formats:
         (tmp / "dxf").mkdir()
         for part in assembly.parts:
-            if part.profile is None:
+            if not part.dxf:
                 continue
             progress(f"DXF {part.name}")
             rel = f"dxf/{safe_name(part.name)}.dxf"
@@ -130,16 +154,26 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     if "usd" in formats:
         progress("USD stage")
         rel = f"{assembly.mechanism}.usda"
-        write_usd(assembly, tmp / rel)
+        write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
         record(rel, "usd", "")
     images = []
+    progress("plots")
     if assembly.mechanism == "seedmeter":
-        progress("plots")
-        plot_gear_mesh(assembly, "sun_gear", "planet_gear_2", tmp / "mesh.png", tol=tol)
+        plot_gear_mesh(assembly, "left/sun_gear", "left/planet_gear_2", tmp / "mesh.png", tol=tol)
         record("mesh.png", "plot", "")
         images.append(("Sun gear meshing planet 2", "mesh.png"))
+        plot_seedmeter_paths(assembly, params, tmp / "tip_path.png")
+        record("tip_path.png", "plot", "")
+        images.append(("Needle-tip path and hopper (cf. seed 002, Fig. 11b)", "tip_path.png"))
+    curve_step = max(5.0, float(phases[1] - phases[0]) if len(phases) > 1 else 5.0)
+    curves = clearance_curves(assembly, results, np.arange(0.0, assembly.cycle_deg, curve_step))
+    if curves:
+        plot_clearances(curves, tmp / "clearance.png")
+        record("clearance.png", "plot", "")
+        images.append(("Clearance against phase, closest pairs", "clearance.png"))
     progress("report")
-    data = report_data(assembly, params.model_dump(mode="json"), source, files)
+    data = report_data(assembly, params.model_dump(mode="json"), source, files,
+                       interference=summary(results, phases))
     write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
     data["files"] = files

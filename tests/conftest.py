@@ -11,6 +11,7 @@ from geomgen.pipeline import run
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATES = ROOT / "templates"
+SWEEP_STEP = 5.0   # the tests' sweep step, deg: coarse enough to be quick, on the 45 deg grid
 
 
 @pytest.fixture(scope="session")
@@ -22,7 +23,7 @@ def seedmeter_toml() -> Path:
 def seedmeter_out(tmp_path_factory, seedmeter_toml) -> Path:
     """The seed-meter template generated once into a temporary folder."""
     out = tmp_path_factory.mktemp("gen") / "seedmeter"
-    run(seedmeter_toml, out)
+    run(seedmeter_toml, out, step_deg=SWEEP_STEP)
     return out
 
 

@@ -11,7 +11,7 @@ import trimesh
 
 @pytest.mark.skipif(shutil.which("openscad") is None, reason="openscad not installed")
 def test_openscad_imports_dxf_without_warning(seedmeter_out, tmp_path):
-    for name in ("sun_gear", "carrier_plate"):
+    for name in ("left__sun_gear", "left__carrier_plate", "left__port_plate", "left__hopper_end_plate"):
         dxf = seedmeter_out / "dxf" / f"{name}.dxf"
         scad = tmp_path / f"{name}.scad"
         scad.write_text(f'$fn = 720; linear_extrude(1) import("{dxf}");\n')
@@ -29,7 +29,7 @@ def test_openscad_imports_dxf_without_warning(seedmeter_out, tmp_path):
 
 @pytest.mark.skipif(shutil.which("prusa-slicer") is None, reason="prusa-slicer not installed")
 def test_prusaslicer_reads_manifold_and_slices(seedmeter_out, tmp_path):
-    stl = seedmeter_out / "stl" / "sun_gear.stl"
+    stl = seedmeter_out / "stl" / "left__sun_gear.stl"
     info = subprocess.run(["prusa-slicer", "--info", str(stl)], capture_output=True, text=True, timeout=300)
     assert info.returncode == 0, info.stderr
     fields = dict(line.split(" = ", 1) for line in info.stdout.splitlines() if " = " in line)
@@ -45,9 +45,10 @@ def test_prusaslicer_reads_manifold_and_slices(seedmeter_out, tmp_path):
 
 @pytest.mark.skipif(shutil.which("admesh") is None, reason="admesh not installed")
 def test_admesh_finds_no_defects(seedmeter_out):
-    r = subprocess.run(["admesh", str(seedmeter_out / "stl" / "planet_gear_1.stl")],
-                       capture_output=True, text=True, timeout=120)
-    out = r.stdout
-    for key in ("Edges fixed", "Facets removed", "Facets added", "Facets reversed", "Backwards edges"):
-        line = next(l for l in out.splitlines() if l.strip().startswith(key))
-        assert line.split(":")[1].split()[0] == "0", line
+    for name in ("left__planet_gear_1", "manifold_1", "hopper"):
+        r = subprocess.run(["admesh", str(seedmeter_out / "stl" / f"{name}.stl")],
+                           capture_output=True, text=True, timeout=120)
+        out = r.stdout
+        for key in ("Edges fixed", "Facets removed", "Facets added", "Facets reversed", "Backwards edges"):
+            line = next(l for l in out.splitlines() if l.strip().startswith(key))
+            assert line.split(":")[1].split()[0] == "0", (name, line)

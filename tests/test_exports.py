@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 
 import ezdxf
 import numpy as np
@@ -17,9 +18,11 @@ from geomgen.mechanisms import seedmeter
 from geomgen.params import load_params
 from geomgen.pipeline import run
 
-from conftest import TEMPLATES
+from conftest import SWEEP_STEP, TEMPLATES
 
-PLATES = ["sun_gear", "planet_gear_1", "planet_gear_2", "planet_gear_3", "planet_gear_4", "carrier_plate"]
+PLATES = [f"{side}__{n}" for side in ("left", "right")
+          for n in ("sun_gear", "planet_gear_1", "planet_gear_2", "planet_gear_3", "planet_gear_4",
+                    "carrier_plate", "port_plate", "hopper_end_plate")]
 
 
 @pytest.mark.parametrize("name", PLATES)
@@ -37,7 +40,7 @@ def test_dxf_reloads_audits_clean_with_closed_contours(seedmeter_out, name):
     polys = [e for e in cut if e.dxftype() == "LWPOLYLINE"]
     assert all(e.dxf.layer in ("CUT", "ENGRAVE") for e in msp)
     assert any(e.dxf.layer == "ENGRAVE" for e in msp)
-    if name == "carrier_plate":
+    if name.endswith("carrier_plate"):
         assert not polys                    # round outline and round holes: circles only
         return
     assert all(p.closed for p in polys)
@@ -45,6 +48,13 @@ def test_dxf_reloads_audits_clean_with_closed_contours(seedmeter_out, name):
     # true arcs are bulges, no zero-length segments
     bulges = np.array([b for p in polys for *_, b in p.get_points("xyseb")])
     assert np.count_nonzero(bulges) >= 2
+    # each bulged segment's chord sags less than the tolerance
+    for p in polys:
+        pts = list(p.get_points("xyb"))
+        for (x0, y0, b), (x1, y1, _) in zip(pts, pts[1:] + pts[:1]):
+            if b:
+                chord = math.hypot(x1 - x0, y1 - y0)
+                assert abs(b) * chord / 2 <= 0.0101
     for p in polys:
         xy = np.array([(x, y) for x, y, *_ in p.get_points("xy")])
         seg = np.hypot(*(np.roll(xy, -1, axis=0) - xy).T)
@@ -52,7 +62,7 @@ def test_dxf_reloads_audits_clean_with_closed_contours(seedmeter_out, name):
 
 
 def test_dxf_holes_are_circles(seedmeter_out):
-    doc = ezdxf.readfile(seedmeter_out / "dxf" / "carrier_plate.dxf")
+    doc = ezdxf.readfile(seedmeter_out / "dxf" / "left__carrier_plate.dxf")
     circles = [e for e in doc.modelspace() if e.dxftype() == "CIRCLE"]
     p = load_params(TEMPLATES / "seedmeter.toml")
     assert len(circles) == 2 + p.gear_train.N          # the round outline too
@@ -63,7 +73,7 @@ def test_dxf_holes_are_circles(seedmeter_out):
 
 def test_kerf_grows_outline_and_shrinks_holes(tmp_path):
     p = load_params(TEMPLATES / "seedmeter.toml")
-    carrier = next(x for x in seedmeter.build(p).parts if x.name == "carrier_plate")
+    carrier = seedmeter.build(p).part("left/carrier_plate")
     write_dxf(carrier.profile, tmp_path / "k.dxf", kerf=0.2, tol=0.01)
     doc = ezdxf.readfile(tmp_path / "k.dxf")
     assert not doc.audit().has_errors
@@ -80,24 +90,62 @@ def test_usd_reloads_with_metadata_and_prims(seedmeter_out):
     assert UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.y
     root = stage.GetDefaultPrim()
     assert root and root.GetPath() == "/seedmeter"
-    xforms = [p for p in root.GetChildren() if p.IsA(UsdGeom.Xform)]
     meshes = [p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
-    assert len(xforms) == len(meshes) == 6
+    assert len(meshes) == 23
+    parts = [m.GetParent() for m in meshes]
+    assert all(p.IsA(UsdGeom.Xform) for p in parts)
+    assert {p.GetName() for p in root.GetChildren()} >= {"left", "right", "hopper", "manifold_1"}
     for m in meshes:
         mesh = UsdGeom.Mesh(m)
         assert len(mesh.GetDisplayColorAttr().Get()) == 1
         assert len(mesh.GetPointsAttr().Get()) > 100
-    ops = [op.GetOpType() for op in UsdGeom.Xformable(xforms[1]).GetOrderedXformOps()]
-    assert ops == [UsdGeom.XformOp.TypeTranslate, UsdGeom.XformOp.TypeRotateZ]
+    for p in parts:
+        ops = [op.GetOpType() for op in UsdGeom.Xformable(p).GetOrderedXformOps()]
+        assert ops == [UsdGeom.XformOp.TypeTranslate, UsdGeom.XformOp.TypeRotateZ]
+    assert stage.GetEndTimeCode() == 180 and stage.GetStartTimeCode() == 0
+    assert stage.GetTimeCodesPerSecond() == pytest.approx(180 / (60 / 19.56))
     assert validation_errors(stage) == []
 
 
 def test_usd_planet_positions(seedmeter_out):
     stage = Usd.Stage.Open(str(seedmeter_out / "seedmeter.usda"))
     for i in range(1, 5):
-        xf = UsdGeom.Xformable(stage.GetPrimAtPath(f"/seedmeter/planet_gear_{i}"))
-        t = xf.ComputeLocalToWorldTransform(Usd.TimeCode.Default()).ExtractTranslation()
-        assert np.hypot(t[0], t[1]) == pytest.approx(78.0)
+        xf = UsdGeom.Xformable(stage.GetPrimAtPath(f"/seedmeter/left/planet_gear_{i}"))
+        for t in (0, 37, 180):
+            pos = xf.ComputeLocalToWorldTransform(Usd.TimeCode(t)).ExtractTranslation()
+            assert np.hypot(pos[0], pos[1]) == pytest.approx(78.0)
+
+
+def test_usd_planets_turn_twice_the_carrier(seedmeter_out):
+    stage = Usd.Stage.Open(str(seedmeter_out / "seedmeter.usda"))
+
+    def turn(path):
+        op = next(o for o in UsdGeom.Xformable(stage.GetPrimAtPath(path)).GetOrderedXformOps()
+                  if o.GetOpType() == UsdGeom.XformOp.TypeRotateZ)
+        times = op.GetTimeSamples()
+        assert len(times) == 181
+        return op.Get(times[-1]) - op.Get(times[0])
+
+    carrier = turn("/seedmeter/left/carrier_plate")
+    assert carrier == pytest.approx(-360.0)            # one clockwise revolution
+    for i in range(1, 5):
+        assert turn(f"/seedmeter/left/planet_gear_{i}") == pytest.approx(2 * carrier)
+        assert turn(f"/seedmeter/manifold_{i}") == pytest.approx(2 * carrier)
+    # the sun, hopper and housing stand still
+    for still in ("/seedmeter/left/sun_gear", "/seedmeter/hopper", "/seedmeter/right/housing"):
+        ops = UsdGeom.Xformable(stage.GetPrimAtPath(still)).GetOrderedXformOps()
+        assert all(not o.GetTimeSamples() for o in ops)
+
+
+def test_usd_marks_colliding_parts(seedmeter_out, seedmeter_report):
+    stage = Usd.Stage.Open(str(seedmeter_out / "seedmeter.usda"))
+    colliding = {n for p in seedmeter_report["interference"]["pairs"] if p["collides"] for n in (p["a"], p["b"])}
+    assert colliding
+    for name in colliding:
+        mesh = next(c for c in stage.GetPrimAtPath(f"/seedmeter/{name}").GetChildren())
+        assert mesh.GetCustomDataByKey("geomgen:collides") is True
+    markers = stage.GetPrimAtPath("/seedmeter/collisions").GetChildren()
+    assert len(markers) == sum(p["collides"] for p in seedmeter_report["interference"]["pairs"])
 
 
 def test_report_contract_and_hashes(seedmeter_out, seedmeter_report):
@@ -107,6 +155,9 @@ def test_report_contract_and_hashes(seedmeter_out, seedmeter_report):
     assert r["mechanism"] == "seedmeter"
     assert r["parameters"]["gear_train"]["Z1"] == 39
     assert r["parameters"]["output"]["tolerance"] == 0.01       # defaults filled in
+    assert {"collides", "min_clearance_mm", "pairs"} <= set(r["interference"])
+    for key in ("lambda", "suction_speed_mm_s", "release_speed_mm_s"):
+        assert key in r["metrics"]
     mesh = r["derived"]["sun_planet_mesh"]
     assert 1.2 < mesh["contact_ratio"] < 2.0
     assert mesh["backlash_mm"] < mesh["backlash_of_sampled_profiles_mm"] < mesh["backlash_mm"] + 0.022
@@ -119,7 +170,7 @@ def test_report_contract_and_hashes(seedmeter_out, seedmeter_report):
 
 
 def test_same_input_gives_byte_identical_files(tmp_path, seedmeter_toml, seedmeter_out):
-    run(seedmeter_toml, tmp_path / "again")
+    run(seedmeter_toml, tmp_path / "again", step_deg=SWEEP_STEP)
     a = sorted(p.relative_to(seedmeter_out) for p in seedmeter_out.rglob("*") if p.is_file())
     b = sorted(p.relative_to(tmp_path / "again") for p in (tmp_path / "again").rglob("*") if p.is_file())
     assert a == b

@@ -26,31 +26,32 @@ def assembly(params):
 
 def test_part_names_are_unique(assembly):
     names = [p.name for p in assembly.parts]
-    assert len(names) == len(set(names)) == 6
+    assert len(names) == len(set(names)) == 2 * 9 + 4 + 1
     assert set(assembly.placements) == set(names)
 
 
 def test_every_stl_reloads_watertight_with_analytic_volume(seedmeter_out, assembly):
     for part in assembly.parts:
-        mesh = trimesh.load_mesh(seedmeter_out / "stl" / f"{part.name}.stl", process=True)
+        mesh = trimesh.load_mesh(seedmeter_out / "stl" / f"{part.name.replace('/', '__')}.stl", process=True)
         assert mesh.is_watertight, part.name
         assert mesh.is_winding_consistent, part.name
-        analytic = profile_area(part.profile) * part.thickness
         assert mesh.volume > 0
-        assert mesh.volume == pytest.approx(analytic, rel=0.005), part.name
+        if part.profile is not None:
+            analytic = profile_area(part.profile) * part.thickness
+            assert mesh.volume == pytest.approx(analytic, rel=0.005), part.name
 
 
 def test_carrier_volume_closed_form(seedmeter_out, params):
     cr, gt = params.carrier, params.gear_train
     holes = (cr.sun_shaft_bore + cr.fit_clearance) ** 2 + gt.N * (cr.planet_shaft_bore + cr.fit_clearance) ** 2
     expected = math.pi * (cr.outer_radius ** 2 - holes / 4.0) * cr.thickness
-    mesh = trimesh.load_mesh(seedmeter_out / "stl" / "carrier_plate.stl")
+    mesh = trimesh.load_mesh(seedmeter_out / "stl" / "left__carrier_plate.stl")
     assert mesh.volume == pytest.approx(expected, rel=0.005)
 
 
 def test_gear_volume_between_root_and_tip_discs(assembly, params):
     gt = params.gear_train
-    sun = next(p for p in assembly.parts if p.name == "sun_gear")
+    sun = assembly.part("left/sun_gear")
     bore = math.pi * (gt.sun_bore / 2) ** 2
     rf, ra = gt.m * (gt.Z1 / 2 - gt.hf), gt.m * (gt.Z1 / 2 + gt.ha)
     area = sun.volume / gt.b
@@ -65,22 +66,21 @@ def test_planets_mesh_the_sun_without_overlap(assembly):
     import numpy as np
 
     def placed(name):
-        part = next(p for p in assembly.parts if p.name == name)
+        part = assembly.part(name)
         mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
                         tri_verts=np.asarray(part.faces, dtype=np.uint32))
         m = assembly.placements[name].matrix()
         return m3d.Manifold(mesh).transform(m[:3, :])
 
-    sun = placed("sun_gear")
+    sun = placed("left/sun_gear")
     for i in range(1, 5):
-        overlap = (sun ^ placed(f"planet_gear_{i}")).volume()
+        overlap = (sun ^ placed(f"left/planet_gear_{i}")).volume()
         assert overlap < 1e-6, i
     # the same check sees a planet turned half a pitch, tooth on tooth
-    from dataclasses import replace
-    name = "planet_gear_2"
-    place = assembly.placements[name]
-    assembly.placements[name] = replace(place, rotate_z=place.rotate_z + 180.0 / 39)
-    try:
-        assert (sun ^ placed(name)).volume() > 10.0
-    finally:
-        assembly.placements[name] = place
+    name = "left/planet_gear_2"
+    part = assembly.part(name)
+    mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
+                    tri_verts=np.asarray(part.faces, dtype=np.uint32))
+    m = assembly.placements[name].matrix()
+    turned = m3d.Manifold(mesh).rotate((0.0, 0.0, 180.0 / 39)).transform(m[:3, :])
+    assert (sun ^ turned).volume() > 10.0

@@ -1,7 +1,8 @@
 """DXF cut profiles for the laser cutter, one file per plate part.
 
 R2000, millimetres ($INSUNITS = 4).  Layer CUT holds only closed LWPOLYLINEs
-(true arcs as bulges) and CIRCLEs for round holes and round outlines.  Layer ENGRAVE holds the part
+(true arcs as bulges, each split so that its chord sags less than the tolerance,
+for readers that ignore bulges) and CIRCLEs for round holes and round outlines.  Layer ENGRAVE holds the part
 label as glyph outlines, each drawn there and back as an open LWPOLYLINE so that
 it encloses no area: importers that read every layer (OpenSCAD) see no extra
 shape, and no TEXT entity needs a font on the cutter.
@@ -19,7 +20,7 @@ import shapely
 from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import TextPath
 
-from geomgen.profiles.contour import Contour, PlateProfile, as_circle, circle_contour, discretize
+from geomgen.profiles.contour import Contour, PlateProfile, as_circle, circle_contour, discretize, split_arcs
 
 CUT = "CUT"
 ENGRAVE = "ENGRAVE"
@@ -124,6 +125,7 @@ def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: floa
             if circle is not None:   # a round contour is cut as a CIRCLE: every reader gets it exact
                 msp.add_circle((circle.cx, circle.cy), circle.r, dxfattribs={"layer": CUT})
                 continue
+            c = split_arcs(c, tol)
             pts = [(float(x), float(y), float(b)) for (x, y), b in zip(c.xy, c.bulge)]
             msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": CUT})
         for c in prof.circles:

@@ -9,6 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import shapely  # noqa: E402
 
 from geomgen.mechanisms.assembly import Assembly  # noqa: E402
 from geomgen.profiles.contour import discretize  # noqa: E402
@@ -55,4 +56,78 @@ def plot_gear_mesh(assembly: Assembly, gear_a: str, gear_b: str, path: Path, *,
             ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110, metadata=_PNG_META)
+    plt.close(fig)
+
+
+def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
+    """The needle-tip path relative to the machine with the hopper and the manifolds' ring
+    (like seed 002, Fig. 11b), and the absolute path over two plant spacings, to ``path`` (PNG)."""
+    from geomgen.kinematics import seedmeter as kin
+
+    gt, nd, op = params.gear_train, params.needles, params.operation
+    ratio = 1.0 + gt.Z1 / gt.Z2
+    psi = np.radians(np.arange(0.0, 360.01, 0.25))
+    tips = kin.tip_positions(gt.R1, nd.L, psi, nd.phi0, ratio)
+    sec = assembly.extra["hopper_section"]
+    fig, axes = plt.subplots(1, 2, figsize=(13, 6))
+    ax = axes[0]
+    x, y = sec.trough.exterior.xy
+    ax.fill(x, y, color="tan", alpha=0.6, lw=0, label="hopper (section)")
+    x, y = sec.end_plate.exterior.xy
+    ax.plot(x, y, color="saddlebrown", lw=0.8, ls="--", label="hopper end plate")
+    surface = sec.floor_y + params.hopper.seed_layer
+    inside = sec.trough.convex_hull.intersection(
+        shapely.LineString([(-1e4, surface), (1e4, surface)]))
+    if not inside.is_empty:
+        x0, _, x1, _ = inside.bounds
+        ax.plot([x0, x1], [surface, surface], color="olive", lw=1.0, ls=":", label="seed surface")
+    ax.plot(tips[:, 0], tips[:, 1], color="tab:red", lw=1.0, label="needle tip (relative)")
+    r_out = params.manifold.d_inner / 2 + params.manifold.wall
+    a = np.linspace(0, 2 * np.pi, 400)
+    for r in (gt.R1 - r_out, gt.R1 + r_out):
+        ax.plot(r * np.cos(a), r * np.sin(a), color="tab:green", lw=0.6, ls=":")
+    ax.plot([], [], color="tab:green", lw=0.6, ls=":", label="manifold tubes' ring")
+    for a0 in (-90.0, 0.0, 90.0, 180.0):
+        c = gt.R1 * np.array([np.cos(np.radians(a0)), np.sin(np.radians(a0))])
+        ax.add_patch(plt.Circle(c, r_out, color="tab:green", alpha=0.3))
+    ax.set_aspect("equal")
+    ax.set_title("tip path relative to the machine, carrier clockwise")
+    ax.set_xlabel("x, forward (mm)")
+    ax.set_ylabel("y, up (mm)")
+    ax.legend(loc="lower right", fontsize=7)
+    ax = axes[1]
+    omega = 2 * np.pi * op.n / 60.0
+    v0 = kin.forward_speed(gt.R1, gt.N, op.H, omega)
+    ph = np.radians(np.arange(0.0, 720.0, 0.5))
+    t = ph / omega
+    rel = kin.tip_positions(gt.R1, nd.L, np.radians(90.0) - ph, nd.phi0, ratio)
+    ax.plot(rel[:, 0] + v0 * t, rel[:, 1], color="tab:red", lw=1.0)
+    rel_angle = np.radians(params.air_chamber.release_angle)
+    rp = kin.tip_positions(gt.R1, nd.L, np.array([rel_angle]), nd.phi0, ratio)[0]
+    for k in range(4):
+        tk = (np.radians(90.0) - rel_angle + 2 * np.pi * k / gt.N * 0 + 2 * np.pi * k) / omega
+        if tk <= t[-1]:
+            ax.plot(rp[0] + v0 * tk, rp[1], "kv", ms=6)
+    ax.set_aspect("equal")
+    ax.set_title(f"absolute path of one needle tip, v = {v0:.1f} mm/s ({op.n:g} r/min)")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100, metadata=_PNG_META)
+    plt.close(fig)
+
+
+def plot_clearances(curves: dict, path: Path) -> None:
+    """Clearance against phase for each pair in ``curves`` ({(a, b): (phases, mm)}), to ``path``."""
+    fig, ax = plt.subplots(figsize=(10, 5))
+    for (a, b), (ph, d) in curves.items():
+        ax.plot(ph, d, lw=1.0, label=f"{a} / {b}")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("phase (deg)")
+    ax.set_ylabel("clearance (mm)")
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(True, lw=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100, metadata=_PNG_META)
     plt.close(fig)

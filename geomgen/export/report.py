@@ -21,7 +21,7 @@ def sha256_file(path: Path) -> str:
 
 
 def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
-                files: list[dict[str, str]]) -> dict[str, Any]:
+                files: list[dict[str, str]], *, interference: dict[str, Any]) -> dict[str, Any]:
     """The report.json content.
 
     Args:
@@ -29,7 +29,9 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
         parameters: the resolved parameter set (defaults filled in).
         source: the parameter file's name.
         files: ``{path, kind, part, sha256}`` of every other file written.
+        interference: the sweep's summary (``collides``, ``min_clearance_mm``, ``pairs``).
     """
+    placements = assembly.placements
     return {
         "geomgen_version": __version__,
         "mechanism": assembly.mechanism,
@@ -41,7 +43,9 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
         },
         "parameters": parameters,
         "derived": assembly.derived,
+        "metrics": assembly.metrics,
         "references": assembly.references,
+        "interference": interference,
         "warnings": list(assembly.warnings),
         "parts": [{"name": p.name, "kind": p.kind, "volume_mm3": p.volume,
                    "triangles": int(len(p.faces)),
@@ -63,6 +67,14 @@ def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.4f}".rstrip("0").rstrip(".")
     return str(v)
+
+
+def _fmt_value(v: Any) -> str:
+    if isinstance(v, list):
+        return ", ".join(_fmt_value(x) for x in v) or "none"
+    if isinstance(v, dict):
+        return "; ".join(f"{k} {_fmt_value(x)}" for k, x in v.items())
+    return _fmt(v)
 
 
 def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> None:
@@ -98,6 +110,32 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
             ref = data["references"].get(k, {})
             pub = f"{_fmt(ref['published'])} ({ref['source']})" if ref else ""
             out.append(f"| {k} | {_fmt(v)} | {pub} |")
+        out.append("")
+    metrics = data.get("metrics", {})
+    if metrics:
+        out += ["## Metrics", "", "| metric | ours | published |", "|---|---|---|"]
+        for k, v in metrics.items():
+            ref = data["references"].get(k)
+            pub = f"{_fmt(ref['published'])} ({ref['source']})" if ref else ""
+            out.append(f"| {k} | {_fmt_value(v)} | {pub} |")
+        out.append("")
+    inter = data.get("interference")
+    if inter:
+        verdict = "**collides**" if inter["collides"] else "clear"
+        out += ["## Interference", "",
+                f"{len(inter['pairs'])} pairs checked at {inter['phases']} phases "
+                f"({inter['step_deg']:g} deg apart): {verdict}; smallest clearance "
+                f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). "
+                f"Clearances are the smallest over the sampled phases, to {inter['stats']['clearance_tolerance']}.",
+                "", "| a | b | kind | min clearance (mm) | at phase (deg) | collides |", "|---|---|---|---|---|---|"]
+        for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
+            flag = "**yes**" if pr["collides"] else "no"
+            if pr.get("contained"):
+                flag += " (one inside the other)"
+            if pr["collides"]:
+                flag += f", phases {pr['colliding_phases_deg']}, {pr['penetration_volume_mm3']:.1f} mm³"
+            out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | "
+                       f"{pr['phase_deg']:g} | {flag} |")
         out.append("")
     out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]
     out += [f"| {p['name']} | {p['kind']} | {p['volume_mm3']:.1f} | {p['triangles']} |" for p in data["parts"]]

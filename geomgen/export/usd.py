@@ -2,7 +2,8 @@
 
 Stage unit mm (metersPerUnit 0.001), up axis Y (the machine frame's y is up).
 Each part's placement is a translate op followed by a rotateZ op, never a
-matrix, so that later animation interpolates rigidly.
+matrix, so that the animation interpolates rigidly; time code i is the i-th
+sampled phase of one cycle, and the time codes per second make it play in real time.
 """
 
 from __future__ import annotations
@@ -28,22 +29,50 @@ def prim_path(root: str, part_name: str) -> str:
     return "/" + "/".join([root, *segs])
 
 
-def build_stage(assembly: Assembly, path: Path) -> Usd.Stage:
-    """Create the stage for ``assembly`` at ``path`` (not yet saved)."""
+def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None = None,
+                period_s: float = 1.0, colliding: dict[str, tuple[float, float, float]] | None = None,
+                markers: list[dict] | None = None) -> Usd.Stage:
+    """Create the stage for ``assembly`` at ``path`` (not yet saved).
+
+    Args:
+        assembly: the mechanism.
+        path: the stage's file.
+        phases_deg: (k,) phases of one cycle to animate, time code i at phases_deg[i];
+            None gives a still stage at phase 0.
+        period_s: the cycle's duration, so the animation plays in real time.
+        colliding: display colour for parts in a colliding pair, by part name.
+        markers: ``{"name", "point" (3,), "phase_deg", "index"}``: a red sphere shown at
+            the time code ``index`` where a pair collides worst.
+    """
     stage = Usd.Stage.CreateNew(str(path))
     UsdGeom.SetStageMetersPerUnit(stage, METERS_PER_UNIT)
     UsdGeom.SetStageUpAxis(stage, UsdGeom.Tokens.y)
     root = UsdGeom.Xform.Define(stage, "/" + assembly.mechanism)
     stage.SetDefaultPrim(root.GetPrim())
+    animated = phases_deg is not None and len(phases_deg) > 1
+    ph = np.asarray(phases_deg if animated else [0.0], dtype=float)
+    poses = assembly.motion(ph)
+    if animated:
+        stage.SetStartTimeCode(0)
+        stage.SetEndTimeCode(len(ph) - 1)
+        stage.SetTimeCodesPerSecond((len(ph) - 1) / period_s)
+    colliding = colliding or {}
     for part in assembly.parts:
         ppath = prim_path(assembly.mechanism, part.name)
         for parent in _parents(ppath):
             if not stage.GetPrimAtPath(parent):
                 UsdGeom.Xform.Define(stage, parent)
         xf = UsdGeom.Xform.Define(stage, ppath)
-        place = assembly.placements[part.name]
-        xf.AddTranslateOp().Set(Gf.Vec3d(*place.translate))
-        xf.AddRotateZOp().Set(float(place.rotate_z))
+        pose = poses[part.name]
+        t_op, r_op = xf.AddTranslateOp(), xf.AddRotateZOp()
+        moves = animated and (np.ptp(pose.translate, axis=0).max() > 0 or np.ptp(pose.rotate_z) > 0)
+        if moves:
+            for i in range(len(ph)):
+                t_op.Set(Gf.Vec3d(*map(float, pose.translate[i])), Usd.TimeCode(i))
+                r_op.Set(float(pose.rotate_z[i]), Usd.TimeCode(i))
+        else:
+            t_op.Set(Gf.Vec3d(*map(float, pose.translate[0])))
+            r_op.Set(float(pose.rotate_z[0]))
         # named after the part, so importers that fold the Xform into one object keep the name
         mesh = UsdGeom.Mesh.Define(stage, f"{ppath}/{ppath.rsplit('/', 1)[1]}_mesh")
         pts = np.ascontiguousarray(part.vertices, dtype=np.float32)
@@ -58,8 +87,27 @@ def build_stage(assembly: Assembly, path: Path) -> Usd.Stage:
         mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
         mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
-        mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*part.color)]))
+        color = colliding.get(part.name, part.color)
+        mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*color)]))
         mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
+        if part.name in colliding:
+            mesh.GetPrim().SetCustomDataByKey("geomgen:collides", True)
+    if markers:
+        UsdGeom.Scope.Define(stage, f"/{assembly.mechanism}/collisions")
+        for k, mk in enumerate(markers, start=1):
+            sphere = UsdGeom.Sphere.Define(stage, f"/{assembly.mechanism}/collisions/collision_{k}")
+            sphere.CreateRadiusAttr(6.0)
+            sphere.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(-6, -6, -6), Gf.Vec3f(6, 6, 6)]))
+            sphere.AddTranslateOp().Set(Gf.Vec3d(*map(float, mk["point"])))
+            sphere.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(1.0, 0.0, 0.0)]))
+            prim = sphere.GetPrim()
+            prim.SetCustomDataByKey("geomgen:pair", mk["name"])
+            prim.SetCustomDataByKey("geomgen:phase_deg", float(mk["phase_deg"]))
+            if animated:
+                vis = sphere.CreateVisibilityAttr()
+                i = int(mk["index"])
+                for t in sorted({0, max(i - 1, 0), i, min(i + 1, len(ph) - 1), len(ph) - 1}):
+                    vis.Set(UsdGeom.Tokens.inherited if t == i else UsdGeom.Tokens.invisible, Usd.TimeCode(t))
     return stage
 
 
@@ -85,15 +133,14 @@ def validation_errors(stage: Usd.Stage) -> list[str]:
             if e.GetType() == UsdValidation.ValidationErrorType.Error]
 
 
-def write_usd(assembly: Assembly, path: Path) -> None:
-    """Write the assembly stage to ``path`` (``.usda``), validated.
+def write_usd(assembly: Assembly, path: Path, **options) -> None:
+    """Write the assembly stage to ``path`` (``.usda``), validated; ``options`` as build_stage.
 
     Raises:
         ValueError: a USD validator reports an error.
     """
-    stage = build_stage(assembly, path)
+    stage = build_stage(assembly, path, **options)
     errors = validation_errors(stage)
     if errors:
         raise ValueError(f"{path.name}: USD validation errors: {'; '.join(errors[:5])}")
     stage.GetRootLayer().Save()
-

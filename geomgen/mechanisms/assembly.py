@@ -1,9 +1,9 @@
-"""What a mechanism hands to the exporters: parts, their placements, derived data."""
+"""What a mechanism hands to the sweep and the exporters: parts, motion, checked pairs, data."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -24,12 +24,60 @@ class Placement:
 
     def matrix(self) -> np.ndarray:
         """The 4x4 column-vector transform (mm)."""
-        a = np.radians(self.rotate_z)
-        c, s = np.cos(a), np.sin(a)
-        m = np.eye(4)
-        m[:2, :2] = [[c, -s], [s, c]]
-        m[:3, 3] = self.translate
-        return m
+        return pose_matrices(np.array([self.translate]), np.array([self.rotate_z]))[0]
+
+
+@dataclass(frozen=True)
+class Poses:
+    """A part's placements at n phases: translate (n, 3) mm, then turn about z (n,) deg."""
+
+    translate: np.ndarray
+    rotate_z: np.ndarray
+
+    def matrices(self) -> np.ndarray:
+        """(n, 4, 4) column-vector transforms."""
+        return pose_matrices(self.translate, self.rotate_z)
+
+
+def pose_matrices(translate: np.ndarray, rotate_z_deg: np.ndarray) -> np.ndarray:
+    """(n, 4, 4) transforms from translations (n, 3) mm and turns about z (n,) deg."""
+    a = np.radians(np.asarray(rotate_z_deg, dtype=float))
+    n = len(a)
+    m = np.zeros((n, 4, 4))
+    m[:, 0, 0] = m[:, 1, 1] = np.cos(a)
+    m[:, 0, 1] = -np.sin(a)
+    m[:, 1, 0] = np.sin(a)
+    m[:, 2, 2] = m[:, 3, 3] = 1.0
+    m[:, :3, 3] = translate
+    return m
+
+
+def fixed(translate: tuple[float, float, float], rotate_z: float, n: int) -> Poses:
+    """A part that does not move, at n phases."""
+    return Poses(np.tile(np.asarray(translate, dtype=float), (n, 1)), np.full(n, float(rotate_z)))
+
+
+@dataclass(frozen=True)
+class PairSpec:
+    """Two parts the sweep checks against each other.
+
+    kind:
+        ``"clearance"``: they must never touch; the smallest gap is reported.
+        ``"mesh"``: designed contact with play (gear teeth): checked for overlap at
+        every phase, the gap measured too.
+        ``"joint"``: a shaft in its bore; the relative motion is a turn about the
+        common axis, so checked for overlap at every phase and measured once.
+    period_deg: the relative motion repeats after this phase (a gear mesh: one tooth),
+        so the gap is measured over one period; overlap is still checked at every phase.
+    """
+
+    a: str
+    b: str
+    kind: str = "clearance"
+    period_deg: float | None = None
+
+
+Motion = Callable[[np.ndarray], dict[str, Poses]]
 
 
 @dataclass(frozen=True)
@@ -39,15 +87,37 @@ class Assembly:
     Attributes:
         mechanism: ``"planter"``, ``"pickup"`` or ``"seedmeter"``.
         parts: every part, in a stable order.
-        placements: each part's placement, by part name.
+        motion: phases (n,) deg -> each part's poses.
+        pairs: the pairs the interference sweep checks.
         derived: computed dimensions for ``report.json`` (units in the key names).
+        metrics: mechanism metrics (units in the key names).
         references: published figures, shown beside ours, never as ours.
         warnings: things the designer should read.
+        cycle_deg: the phase range of one cycle, deg.
+        extra: mechanism data for plots (paths, outlines), not written to report.json.
     """
 
     mechanism: str
     parts: tuple[Part, ...]
-    placements: dict[str, Placement]
-    derived: dict[str, Any]
+    motion: Motion
+    pairs: tuple[PairSpec, ...] = ()
+    derived: dict[str, Any] = field(default_factory=dict)
+    metrics: dict[str, Any] = field(default_factory=dict)
     references: dict[str, Any] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
+    cycle_deg: float = 360.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def placements(self) -> dict[str, Placement]:
+        """Each part's placement at phase 0."""
+        poses = self.motion(np.zeros(1))
+        return {name: Placement(tuple(map(float, p.translate[0])), float(p.rotate_z[0]))
+                for name, p in poses.items()}
+
+    def part(self, name: str) -> Part:
+        """The part called ``name``."""
+        for p in self.parts:
+            if p.name == name:
+                return p
+        raise KeyError(name)

@@ -1,8 +1,14 @@
-"""Pneumatic-needle planetary seed meter (seed 002): gear train and carrier plate.
+"""Pneumatic-needle planetary seed meter (seed 002): parts, motion, checked pairs, metrics.
 
-Machine frame: x forward, y up, z lateral; gears turn about z.  The sun is fixed
-at the origin; planet i sits at carrier angle -90 + i * 360 / N degrees (the
-paper's M1..M4 at -90, 0, 90 and 180), turned so that its teeth mesh the sun.
+Machine frame: x forward, y up, z lateral; every part turns about z.  The sun is
+fixed at the origin.  Planet i (1..N) starts at carrier angle -90 + (i - 1) 360 / N
+deg (the paper's M1..M4 at -90, 0, 90, 180); the carrier turns clockwise, so at
+phase p (deg) the planet is at psi = psi0 - p and its manifold's needles point at
+2 psi + phi0 (see ``geomgen.kinematics.seedmeter``).
+
+Along z, from the middle out: the 12 needle rows and the hopper between its end
+plates; then on each side (``left/`` at -z, ``right/`` at +z) the carrier plate,
+the gears, the partition (port) plate, all inside the planet shell.
 """
 
 from __future__ import annotations
@@ -10,18 +16,29 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from geomgen.mechanisms.assembly import Assembly, Placement
+import numpy as np
+
+from geomgen.kinematics import seedmeter as kin
+from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
-from geomgen.parts.solid import extrude_plate
+from geomgen.parts.manifold import needle_manifold
+from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
 from geomgen.profiles.gear import GearSpec, gear_outline, min_teeth_without_undercut, radii
 from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
                                        mesh_rotation, working_pressure_angle)
+from geomgen.profiles.hopper import hopper_section
+from geomgen.profiles.shapes import arc_slot, polygon_contours, strip_of_disc
 
 SUN_COLOR = (0.62, 0.64, 0.68)
 PLANET_COLOR = (0.20, 0.45, 0.80)
 CARRIER_COLOR = (0.90, 0.55, 0.15)
+MANIFOLD_COLOR = (0.25, 0.70, 0.35)
+HOPPER_COLOR = (0.85, 0.80, 0.55)
+HOUSING_COLOR = (0.50, 0.50, 0.55)
+PORT_COLOR = (0.75, 0.35, 0.35)
+SIDES = ("left", "right")
 
 
 def gear_specs(p: SeedMeterParams) -> tuple[GearSpec, GearSpec]:
@@ -32,20 +49,52 @@ def gear_specs(p: SeedMeterParams) -> tuple[GearSpec, GearSpec]:
     return GearSpec(z=gt.Z1, x=gt.x1, **common), GearSpec(z=gt.Z2, x=gt.x2, **common)
 
 
-def planet_angles(p: SeedMeterParams) -> list[float]:
-    """Carrier angle of each planet at phase 0, rad."""
+def planet_start_angles(p: SeedMeterParams) -> list[float]:
+    """Carrier angle of each planet at phase 0, deg."""
     n = p.gear_train.N
-    return [math.radians(-90.0 + 360.0 * i / n) for i in range(n)]
+    return [-90.0 + 360.0 * i / n for i in range(n)]
+
+
+def speed_ratio_planet(p: SeedMeterParams) -> float:
+    """The planet's absolute turn per carrier turn: 1 + Z1 / Z2."""
+    return 1.0 + p.gear_train.Z1 / p.gear_train.Z2
+
+
+def needle_z(p: SeedMeterParams, manifold: int = 1) -> list[float]:
+    """Lateral positions of the needle rows on manifold 1..N, mm, centred on z = 0;
+    even-numbered manifolds are offset by ``needles.stagger``."""
+    n, s = p.needles.rows, p.needles.row_spacing
+    off = p.needles.stagger if manifold % 2 == 0 else 0.0
+    return [(k - (n - 1) / 2.0) * s + off for k in range(n)]
+
+
+def z_layout(p: SeedMeterParams) -> dict[str, tuple[float, float]]:
+    """Lateral extent (z0, z1) of each right-hand part, mm; the left side mirrors it."""
+    half = p.needles.rows * p.needles.row_spacing / 2.0
+    h, cr, gt, ac = p.hopper, p.carrier, p.gear_train, p.air_chamber
+    end = (half, half + h.wall)
+    carrier = (end[1] + h.end_gap, end[1] + h.end_gap + cr.thickness)
+    gears = (carrier[1] + cr.gap, carrier[1] + cr.gap + gt.b)
+    port = (gears[1] + cr.gap, gears[1] + cr.gap + ac.plate_thickness)
+    return {"hopper": (-half, half), "hopper_end_plate": end, "carrier_plate": carrier,
+            "gears": gears, "port_plate": port, "manifold": (-(gears[1] + cr.gap / 2), gears[1] + cr.gap / 2),
+            "housing": (carrier[0] - cr.gap, port[1])}
+
+
+def _z_place(side: str, z: tuple[float, float]) -> float:
+    """z of a part frame (plate from 0 to thickness) on ``side``."""
+    return z[0] if side == "right" else -z[1]
 
 
 def _check_layout(p: SeedMeterParams, sun: GearSpec, planet: GearSpec) -> None:
-    gt, cr = p.gear_train, p.carrier
+    gt, cr, nd = p.gear_train, p.carrier, p.needles
     rs, rp = radii(sun), radii(planet)
     n = gt.N
-    if n > 1 and 2.0 * gt.R1 * math.sin(math.pi / n) <= 2.0 * rp.ra:
+    spacing = 2.0 * gt.R1 * math.sin(math.pi / n) if n > 1 else math.inf
+    if spacing <= 2.0 * rp.ra:
         raise GeometryError(
             f"{n} planets of tip diameter {2 * rp.ra:.2f} mm do not fit around the sun: "
-            f"neighbouring centres are {2 * gt.R1 * math.sin(math.pi / n):.2f} mm apart",
+            f"neighbouring centres are {spacing:.2f} mm apart",
             key="gear_train.N", allowed=f"at most {int(math.pi / math.asin(min(1.0, rp.ra / gt.R1)))}")
     for key, bore, rd in (("gear_train.sun_bore", gt.sun_bore, rs), ("gear_train.planet_bore", gt.planet_bore, rp)):
         if bore / 2.0 > rd.rf - gt.m:
@@ -64,24 +113,63 @@ def _check_layout(p: SeedMeterParams, sun: GearSpec, planet: GearSpec) -> None:
     if sun_r + planet_r >= gt.R1:
         raise GeometryError("sun and planet shaft bores overlap in the carrier",
                             key="carrier.sun_shaft_bore", allowed=f"< {2 * (gt.R1 - planet_r):.2f} mm")
-    if n > 1 and 2.0 * planet_r >= 2.0 * gt.R1 * math.sin(math.pi / n):
+    if 2.0 * planet_r >= spacing:
         raise GeometryError("neighbouring planet shaft bores overlap in the carrier",
-                            key="carrier.planet_shaft_bore",
-                            allowed=f"< {2 * gt.R1 * math.sin(math.pi / n):.2f} mm")
+                            key="carrier.planet_shaft_bore", allowed=f"< {spacing:.2f} mm")
+    if nd.L >= spacing:
+        raise GeometryError(
+            f"needles of {nd.L:g} mm reach the neighbouring manifold {spacing:.2f} mm away (eq. 24)",
+            key="needles.L", allowed=f"< {spacing:.2f} mm")
+    tube_out = p.manifold.d_inner + 2 * p.manifold.wall
+    if tube_out > gt.planet_bore + 1e-9 or tube_out > cr.planet_shaft_bore + 1e-9:
+        raise GeometryError(
+            f"the manifold tube ({tube_out:g} mm outside) does not pass the planet and carrier bores",
+            key="manifold.wall", allowed=f"d_inner + 2 wall <= {min(gt.planet_bore, cr.planet_shaft_bore):g} mm")
+    if nd.d_bore + 2 * nd.wall >= tube_out:
+        raise GeometryError("needles wider than the manifold tube", key="needles.d_bore",
+                            allowed=f"d_bore + 2 wall < {tube_out:g} mm")
+    if nd.D_x >= nd.d_bore:
+        raise GeometryError("suction hole wider than the needle bore", key="needles.D_x",
+                            allowed=f"< {nd.d_bore:g} mm")
+
+
+def _port_plate(p: SeedMeterParams) -> PlateProfile:
+    """Partition plate: the manifold ends pass over a 300 deg vacuum port and a 60 deg pressure port."""
+    gt, ac, cr = p.gear_train, p.air_chamber, p.carrier
+    width = p.manifold.d_inner
+    r_plate = gt.R1 + p.manifold.d_inner / 2 + p.manifold.wall + 10.0
+    gap = (ac.partition_width / 2.0 + width / 2.0) / gt.R1
+    rel = math.radians(ac.release_angle)
+    pos = math.radians(ac.positive_sector)
+    neg = math.radians(ac.negative_sector)
+    if abs(ac.positive_sector + ac.negative_sector - 360.0) > 1e-6:
+        raise GeometryError("the negative and positive sectors must make up 360 deg",
+                            key="air_chamber.positive_sector", allowed=f"{360 - ac.negative_sector:g} deg")
+    if pos <= 2 * gap:
+        raise GeometryError("the positive sector is too narrow for its port", key="air_chamber.positive_sector")
+    # clockwise carrier: after the release partition the manifolds move to smaller angles
+    holes = (arc_slot(gt.R1, width, rel - pos + gap, rel - gap),
+             arc_slot(gt.R1, width, rel + gap, rel + neg - gap))
+    return PlateProfile(circle_contour(r_plate), holes=holes,
+                        circles=(Circle(0.0, 0.0, (cr.sun_shaft_bore + cr.fit_clearance) / 2.0),),
+                        label="port_plate 300/60")
 
 
 def build(p: SeedMeterParams) -> Assembly:
-    """Build the seed meter's gear train and carrier plate.
+    """Build the whole seed meter.
 
     Raises:
-        GeometryError: the centre distance does not close, the planets or bores do not fit.
+        GeometryError: the centre distance does not close, the planets, bores, needles or
+            hopper do not fit.
     """
-    gt, cr = p.gear_train, p.carrier
+    gt, cr, nd, mf, hp = p.gear_train, p.carrier, p.needles, p.manifold, p.hopper
     tol = p.output.tolerance
     sun, planet = gear_specs(p)
     check_centre_distance(sun, planet, gt.R1, key="gear_train.R1",
                           what=f"sun Z1 = {gt.Z1} and planet Z2 = {gt.Z2}")
     _check_layout(p, sun, planet)
+    zl = z_layout(p)
+    ratio = speed_ratio_planet(p)
     warnings = []
     sun_outline, sun_half = gear_outline(sun, tol)
     planet_outline, planet_half = gear_outline(planet, tol)
@@ -90,29 +178,99 @@ def build(p: SeedMeterParams) -> Assembly:
             warnings.append(f"{label} gear: {g.z} teeth are undercut by the rack (fewer than "
                             f"{min_teeth_without_undercut(g):.1f}); the root is cut as the rack would cut it")
 
+    r_out = mf.d_inner / 2.0 + mf.wall
+    try:
+        section = hopper_section(R1=gt.R1, L=nd.L, needle_radius=nd.d_bore / 2 + nd.wall,
+                                 phi0_deg=nd.phi0, Dc=hp.Dc, Hc=hp.Hc, clearance=hp.clearance,
+                                 wall=hp.wall, tol=tol, ratio=ratio)
+    except ValueError as exc:
+        raise GeometryError(str(exc), key="hopper.Hc") from None
+
+    psi0 = planet_start_angles(p)
+    carrier_prof = PlateProfile(
+        circle_contour(cr.outer_radius),
+        circles=(Circle(0.0, 0.0, (cr.sun_shaft_bore + cr.fit_clearance) / 2.0),
+                 *(Circle(gt.R1 * math.cos(math.radians(a)), gt.R1 * math.sin(math.radians(a)),
+                          (cr.planet_shaft_bore + cr.fit_clearance) / 2.0) for a in psi0)),
+        label="carrier_plate")
     sun_prof = PlateProfile(sun_outline, circles=(Circle(0.0, 0.0, gt.sun_bore / 2.0),),
                             label=f"sun_gear m{gt.m:g} z{gt.Z1}")
     planet_prof = PlateProfile(planet_outline, circles=(Circle(0.0, 0.0, gt.planet_bore / 2.0),),
                                label=f"planet_gear m{gt.m:g} z{gt.Z2}")
-    angles = planet_angles(p)
-    carrier_holes = [Circle(0.0, 0.0, (cr.sun_shaft_bore + cr.fit_clearance) / 2.0)]
-    carrier_holes += [Circle(gt.R1 * math.cos(a), gt.R1 * math.sin(a),
-                             (cr.planet_shaft_bore + cr.fit_clearance) / 2.0) for a in angles]
-    carrier_prof = PlateProfile(circle_contour(cr.outer_radius), circles=tuple(carrier_holes),
-                                label="carrier_plate")
+    trough_outer, trough_holes = polygon_contours(section.trough)
+    end_prof = PlateProfile(strip_of_disc(hp.Dc / 2.0, section.bottom_y, section.top_y),
+                            label="hopper_end_plate")
+    housing_prof = PlateProfile(circle_contour(p.housing.R2),
+                                circles=(Circle(0.0, 0.0, p.housing.R2 - p.housing.wall),),
+                                label="planet_shell")
 
-    parts = [extrude_plate("sun_gear", sun_prof, gt.b, tol=tol, color=SUN_COLOR, kind="gear")]
-    placements = {"sun_gear": Placement((0.0, 0.0, 0.0), 0.0)}
-    planet_part = extrude_plate("planet_gear_1", planet_prof, gt.b, tol=tol, color=PLANET_COLOR, kind="gear")
-    for i, a in enumerate(angles, start=1):
-        name = f"planet_gear_{i}"
-        parts.append(planet_part if i == 1 else replace(planet_part, name=name))
-        turn = math.degrees(mesh_rotation(gt.Z1, 0.0, gt.Z2, a))
-        placements[name] = Placement((gt.R1 * math.cos(a), gt.R1 * math.sin(a), 0.0), turn)
-    parts.append(extrude_plate("carrier_plate", carrier_prof, cr.thickness, tol=tol,
-                               color=CARRIER_COLOR, kind="plate"))
-    placements["carrier_plate"] = Placement((0.0, 0.0, gt.b + cr.gap), 0.0)
+    sun_part = extrude_plate("sun_gear", sun_prof, gt.b, tol=tol, color=SUN_COLOR, kind="gear")
+    planet_part = extrude_plate("planet_gear", planet_prof, gt.b, tol=tol, color=PLANET_COLOR, kind="gear")
+    carrier_part = extrude_plate("carrier_plate", carrier_prof, cr.thickness, tol=tol,
+                                 color=CARRIER_COLOR, kind="plate")
+    port_part = extrude_plate("port_plate", _port_plate(p), p.air_chamber.plate_thickness, tol=tol,
+                              color=PORT_COLOR, kind="plate")
+    end_part = extrude_plate("hopper_end_plate", end_prof, hp.wall, tol=tol, color=HOPPER_COLOR, kind="plate")
+    hz = zl["housing"]
+    housing_part = extrude_plate("housing", housing_prof, hz[1] - hz[0], tol=tol, color=HOUSING_COLOR,
+                                 kind="shell", dxf=False)
+    trough = extrude_plate("hopper", PlateProfile(trough_outer, holes=trough_holes, label="hopper"),
+                           zl["hopper"][1] - zl["hopper"][0], tol=tol, color=HOPPER_COLOR,
+                           kind="hopper", dxf=False)
+    mz = zl["manifold"]
+    if max(needle_z(p, 2)) + nd.d_bore / 2 + nd.wall > zl["hopper"][1]:
+        raise GeometryError("staggered needle rows run past the hopper's end plates", key="needles.stagger",
+                            allowed=f"<= {zl['hopper'][1] - nd.d_bore / 2 - nd.wall - max(needle_z(p, 1)):.1f} mm")
+    manifold_parts = {}
+    for parity in (1, 2):
+        try:
+            solid = needle_manifold(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1],
+                                    needle_z=needle_z(p, parity), L=nd.L, d_bore=nd.d_bore,
+                                    needle_wall=nd.wall, cap=nd.cap, D_x=nd.D_x, tol=tol)
+        except ValueError as exc:
+            raise GeometryError(str(exc), key="needles.L") from None
+        manifold_parts[parity] = part_from_manifold("manifold", solid, profile=None, thickness=0.0,
+                                                    color=MANIFOLD_COLOR, kind="manifold")
+        if not nd.stagger:
+            manifold_parts[2] = manifold_parts[1]
+            break
 
+    parts: list[Part] = []
+    for side in SIDES:
+        parts.append(replace(sun_part, name=f"{side}/sun_gear"))
+        parts += [replace(planet_part, name=f"{side}/planet_gear_{i}") for i in range(1, gt.N + 1)]
+        parts.append(replace(carrier_part, name=f"{side}/carrier_plate"))
+        parts.append(replace(port_part, name=f"{side}/port_plate"))
+        parts.append(replace(housing_part, name=f"{side}/housing"))
+        parts.append(replace(end_part, name=f"{side}/hopper_end_plate"))
+    parts += [replace(manifold_parts[2 - i % 2], name=f"manifold_{i}") for i in range(1, gt.N + 1)]
+    parts.append(trough)
+
+    mesh0 = [math.degrees(mesh_rotation(gt.Z1, 0.0, gt.Z2, math.radians(a))) for a in psi0]
+    z_of = {"sun_gear": zl["gears"], "planet_gear": zl["gears"], "carrier_plate": zl["carrier_plate"],
+            "port_plate": zl["port_plate"], "housing": zl["housing"], "hopper_end_plate": zl["hopper_end_plate"]}
+
+    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
+        ph = np.asarray(phase_deg, dtype=float)
+        n = len(ph)
+        out: dict[str, Poses] = {}
+        for i, a0 in enumerate(psi0, start=1):
+            psi = kin.carrier_angles(a0, ph)
+            c = kin.planet_centres(gt.R1, psi)
+            xyz = np.column_stack([c, np.zeros(n)])
+            out[f"manifold_{i}"] = Poses(xyz, np.degrees(kin.needle_angles(psi, nd.phi0, ratio)))
+            for side in SIDES:
+                zz = np.full(n, _z_place(side, z_of["planet_gear"]))
+                out[f"{side}/planet_gear_{i}"] = Poses(np.column_stack([c, zz]), mesh0[i - 1] - ratio * ph)
+        for side in SIDES:
+            for name in ("sun_gear", "port_plate", "housing", "hopper_end_plate"):
+                out[f"{side}/{name}"] = fixed((0.0, 0.0, _z_place(side, z_of[name])), 0.0, n)
+            out[f"{side}/carrier_plate"] = Poses(
+                np.tile([0.0, 0.0, _z_place(side, z_of["carrier_plate"])], (n, 1)), -ph)
+        out["hopper"] = fixed((0.0, 0.0, zl["hopper"][0]), 0.0, n)
+        return out
+
+    pairs = _pairs(gt.N, 360.0 / gt.Z1)
     rs, rp = radii(sun), radii(planet)
     aw = working_pressure_angle(sun.alpha, sun.z, planet.z, sun.x, planet.x)
     derived = {
@@ -131,12 +289,137 @@ def build(p: SeedMeterParams) -> Assembly:
             "backlash_mm": gt.backlash,
             # what the sampled outlines give: chords lie inside the flanks, adding up to ~2 tol
             "backlash_of_sampled_profiles_mm": measure_backlash(sun, planet, gt.R1, tol),
-            "planet_speed_ratio": 1.0 + gt.Z1 / gt.Z2,
+            "planet_speed_ratio": ratio,
+        },
+        "hopper": {
+            "overall_width_mm": (hp.Dc if section.bottom_y < 0.0 < section.top_y else
+                                 2.0 * math.sqrt((hp.Dc / 2) ** 2 - min(section.bottom_y ** 2, section.top_y ** 2))),
+            "overall_height_mm": section.top_y - section.bottom_y,
+            "bottom_y_mm": section.bottom_y,
+            "floor_y_mm": section.floor_y,
+            "lowest_tip_y_mm": section.lowest_tip_y,
+            "floor_clearance_mm": section.lowest_tip_y - section.floor_y,
+            "manifold_ring_margin_mm": (gt.R1 - r_out) - hp.Dc / 2.0,
+            "max_width_between_manifolds_mm": 4.0 * gt.m * gt.Z2 / 2.0,
+            "length_mm": zl["hopper"][1] - zl["hopper"][0],
         },
         "carrier_radius_mm": gt.R1,
-        "housing_margin_mm": p.housing.R2 - (gt.R1 + rp.ra),
-        "K": p.needles.L / gt.R1,
+        "housing_margin_mm": p.housing.R2 - p.housing.wall - (gt.R1 + rp.ra),
+        "K": nd.L / gt.R1,
+        "lateral_layout_mm": {k: list(v) for k, v in zl.items()},
     }
-    references = {"K": {"published": 1.2, "source": "seed 002, section 3.3"}}
-    return Assembly("seedmeter", tuple(parts), placements, derived, references, tuple(warnings))
+    # adjacent manifolds' needles point at each other when the leading one is at psi*
+    spacing = 2.0 * gt.R1 * math.sin(math.pi / gt.N)
+    psi_star = (90.0 + 180.0 / gt.N - nd.phi0) / (ratio - 1.0)
+    needle_d = nd.d_bore + 2 * nd.wall
+    crossing = 2.0 * nd.L > spacing and nd.stagger < needle_d
+    derived["adjacent_needles"] = {
+        "point_at_each_other_at_carrier_angle_deg": psi_star,
+        "reach_sum_mm": 2.0 * nd.L, "manifold_spacing_mm": spacing,
+        "rows_staggered_mm": nd.stagger, "cross": crossing,
+    }
+    if crossing:
+        warnings.append(
+            f"needles in the same rows on neighbouring manifolds point at each other when the leading "
+            f"manifold passes carrier angle {psi_star:g} deg: 2 L = {2 * nd.L:g} mm > {spacing:.1f} mm "
+            f"between manifolds (eq. 24 checks a needle against the neighbouring tube only); "
+            f"needles.stagger >= {needle_d:g} mm would let them pass between each other")
+    metrics, refs = seedmeter_metrics(p, section)
+    refs["K"] = {"published": 1.2, "source": "seed 002, section 3.3"}
+    refs["hopper.overall_width_mm"] = {"published": 130.0, "source": "seed 002, section 3.3 (Dc)"}
+    extra = {"hopper_section": section}
+    return Assembly("seedmeter", tuple(parts), motion, pairs, derived, metrics, refs, tuple(warnings),
+                    360.0, extra)
 
+
+def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:
+    pairs: list[PairSpec] = []
+    ms = [f"manifold_{i}" for i in range(1, n + 1)]
+    for i, a in enumerate(ms):
+        for b in ms[i + 1:]:
+            pairs.append(PairSpec(a, b))
+        pairs.append(PairSpec(a, "hopper"))
+        for side in SIDES:
+            pairs += [PairSpec(a, f"{side}/hopper_end_plate"), PairSpec(a, f"{side}/port_plate"),
+                      PairSpec(a, f"{side}/sun_gear"), PairSpec(a, f"{side}/housing"),
+                      PairSpec(a, f"{side}/carrier_plate", "joint")]
+    for side in SIDES:
+        planets = [f"{side}/planet_gear_{i}" for i in range(1, n + 1)]
+        for i, a in enumerate(planets):
+            pairs.append(PairSpec(f"{side}/sun_gear", a, "mesh", mesh_period_deg))
+            for b in planets[i + 1:]:
+                pairs.append(PairSpec(a, b))
+            pairs += [PairSpec(a, f"{side}/housing"), PairSpec(a, f"{side}/carrier_plate"),
+                      PairSpec(a, f"{side}/port_plate")]
+        pairs += [PairSpec(f"{side}/sun_gear", f"{side}/carrier_plate"),
+                  PairSpec(f"{side}/carrier_plate", f"{side}/housing")]
+    return tuple(pairs)
+
+
+def seedmeter_metrics(p: SeedMeterParams, section) -> tuple[dict, dict]:
+    """Metrics of the seed meter from the kinematics, and the paper's claims beside them.
+
+    Returns:
+        (metrics, references): metrics with units in their names; references keyed like
+        the metrics, each ``{"published": ..., "source": ...}``.
+    """
+    gt, nd, op, ac = p.gear_train, p.needles, p.operation, p.air_chamber
+    ratio = speed_ratio_planet(p)
+    omega = 2.0 * math.pi * op.n / 60.0
+    R_planet = gt.m * gt.Z2 / 2.0
+    v0 = kin.forward_speed(gt.R1, gt.N, op.H, omega)
+    lam = kin.speed_ratio(gt.R1, gt.N, op.H)
+
+    def rel_speed(psi_deg: float) -> float:
+        v = kin.tip_velocities(gt.R1, nd.L, np.radians([psi_deg]), nd.phi0, omega, ratio)[0]
+        return float(np.hypot(*v))
+
+    psi_grid = np.radians(np.arange(0.0, 360.0, 0.01))
+    tips = kin.tip_positions(gt.R1, nd.L, psi_grid, nd.phi0, ratio)
+    vel = kin.tip_velocities(gt.R1, nd.L, psi_grid, nd.phi0, omega, ratio)
+    vx_abs = v0 + vel[:, 0]
+    lowest = float(tips[:, 1].min())
+    rel = math.radians(ac.release_angle)
+    tip_rel = kin.tip_positions(gt.R1, nd.L, np.array([rel]), nd.phi0, ratio)[0]
+    v_rel = kin.tip_velocities(gt.R1, nd.L, np.array([rel]), nd.phi0, omega, ratio)[0]
+    sign = np.sign(vx_abs)
+    zero_idx = np.nonzero(sign[:-1] * sign[1:] < 0)[0]
+    zero_psi = []
+    for k in zero_idx:
+        a, b = vx_abs[k], vx_abs[k + 1]
+        zero_psi.append(float(np.degrees(psi_grid[k] + (psi_grid[k + 1] - psi_grid[k]) * a / (a - b))))
+
+    def in_positive(psi_deg: float) -> bool:
+        start = ac.release_angle - ac.positive_sector
+        return (psi_deg - start) % 360.0 <= ac.positive_sector
+
+    zero = [{"carrier_angle_deg": round(((z + 180.0) % 360.0) - 180.0, 4),
+             "in_positive_sector": in_positive(z)} for z in zero_psi]
+    metrics = {
+        "carrier_speed_r_min": op.n,
+        "carrier_speed_rad_s": omega,
+        "cycle_period_s": 60.0 / op.n,
+        "forward_speed_mm_s": v0,
+        "lambda": lam,
+        "suction_speed_mm_s": rel_speed(90.0),
+        "release_speed_mm_s": rel_speed(-90.0),
+        "release_angle_deg": ac.release_angle,
+        "release_horizontal_absolute_velocity_mm_s": float(v0 + v_rel[0]),
+        "release_drop_height_above_lowest_tip_mm": float(tip_rel[1] - lowest),
+        "zero_horizontal_velocity": zero,
+        "zero_horizontal_velocity_in_positive_sector": any(z["in_positive_sector"] for z in zero),
+        "positive_sector_deg": [ac.release_angle - ac.positive_sector, ac.release_angle],
+        "immersion_depth_mm": p.hopper.seed_layer - (section.lowest_tip_y - section.floor_y),
+        "rotation_convention": "carrier turns clockwise seen from +z; the paper's eqs. 5-15 are mirrored "
+                               "in time (theta = -phase)",
+    }
+    refs = {
+        "lambda": {"published": 1.53, "source": "seed 002, eq. 16"},
+        "suction_speed_mm_s": {"published": 2 * (nd.L - R_planet) * omega,
+                               "source": "seed 002: 2 (L - R) omega, R the planet pitch radius"},
+        "release_speed_mm_s": {"published": 2 * (nd.L + R_planet) * omega,
+                               "source": "seed 002: 2 (L + R) omega"},
+        "release_horizontal_absolute_velocity_mm_s": {
+            "published": 0.0, "source": "seed 002, section 2.3: zero-speed release at the lowest point"},
+    }
+    return metrics, refs

@@ -43,6 +43,10 @@ class Needles(Table):
     rows: int = Field(ge=1, le=200, description="needles per manifold")
     row_spacing: Length = Field(description="row spacing, mm")
     phi0: float = Field(90.0, ge=-360.0, le=360.0, description="initial phase angle, deg")
+    wall: Length = Field(1.0, description="needle tube wall, mm")
+    cap: Length = Field(1.5, description="tip cap thickness holding the suction hole, mm")
+    stagger: float = Field(0.0, ge=0.0, le=1000.0,
+                           description="lateral offset of the needle rows on even-numbered manifolds, mm")
 
 
 class Manifold(Table):
@@ -59,13 +63,15 @@ class Hopper(Table):
     Hc: Length = Field(description="overall height, mm")
     clearance: SmallLength = Field(3.0, description="arc bottom S2 outside the tip arc S1, mm")
     seed_layer: SmallLength = Field(10.0, description="seed layer depth above the lowest tip point, mm")
-    wall: Length = Field(3.0, description="wall thickness, mm")
+    wall: Length = Field(3.0, description="floor and end plate thickness, mm")
+    end_gap: SmallLength = Field(10.0, description="gap from each hopper end plate to the carrier plate, mm")
 
 
 class Housing(Table):
     """Planet shell and housing."""
 
     R2: Length = Field(description="planet-shell outer radius, mm")
+    wall: Length = Field(5.0, description="shell wall thickness, mm")
 
 
 class AirChamber(Table):
@@ -76,6 +82,10 @@ class AirChamber(Table):
     partition_angle: float = Field(ge=0.0, lt=360.0, description="second partition from vertical, deg")
     suction_pressure: float = Field(gt=0.0, le=100.0, description="negative pressure, kPa")
     release_pressure: float = Field(gt=0.0, le=100.0, description="positive pressure, kPa")
+    release_angle: float = Field(-90.0, ge=-360.0, le=360.0,
+                                 description="carrier angle where the positive sector begins (release), deg")
+    partition_width: Length = Field(6.0, description="partition (bridge) width between the sectors' ports, mm")
+    plate_thickness: Length = Field(6.0, description="partition (port) plate thickness, mm")
 
 
 class Operation(Table):

@@ -23,6 +23,8 @@ class Part:
         thickness: plate thickness, mm (0 for non-plate parts).
         color: display colour, RGB 0..1.
         kind: a short word for the report (``"gear"``, ``"plate"``).
+        volume: the solid's volume, mm^3.
+        dxf: whether the part is cut from plate and gets a DXF.
     """
 
     name: str
@@ -33,6 +35,7 @@ class Part:
     color: tuple[float, float, float]
     kind: str
     volume: float
+    dxf: bool = True
 
 
 class SolidError(RuntimeError):
@@ -46,9 +49,8 @@ def cross_section(profile: PlateProfile, tol: float) -> m3d.CrossSection:
         profile: the plate profile.
         tol: chordal tolerance for arcs and circles, mm.
     """
-    outer = discretize(profile.outer, tol)
-    cs = m3d.CrossSection([outer])
-    cuts = [m3d.CrossSection([discretize(h, tol)[::-1]]) for h in profile.holes]
+    cs = m3d.CrossSection([_ccw(discretize(profile.outer, tol))])
+    cuts = [m3d.CrossSection([_ccw(discretize(h, tol))]) for h in profile.holes]
     for c in profile.circles:
         n = max(8, arc_segments(c.r, 2 * math.pi, tol))
         cuts.append(m3d.CrossSection.circle(c.r, n).translate((c.cx, c.cy)))
@@ -57,8 +59,14 @@ def cross_section(profile: PlateProfile, tol: float) -> m3d.CrossSection:
     return cs
 
 
+def _ccw(xy: np.ndarray) -> np.ndarray:
+    """The polygon counter-clockwise (manifold3d gives a clockwise one zero area)."""
+    area = np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1])
+    return xy if area > 0 else xy[::-1]
+
+
 def extrude_plate(name: str, profile: PlateProfile, thickness: float, *, tol: float,
-                  color: tuple[float, float, float], kind: str) -> Part:
+                  color: tuple[float, float, float], kind: str, dxf: bool = True) -> Part:
     """Extrude a plate profile to ``thickness`` (mm) along +z from z = 0.
 
     Raises:
@@ -70,11 +78,12 @@ def extrude_plate(name: str, profile: PlateProfile, thickness: float, *, tol: fl
         raise SolidError(f"{name}: the 2D profile is empty (wrong winding or self-intersection)")
     solid = m3d.Manifold.extrude(cs, thickness)
     return part_from_manifold(name, solid, profile=profile, thickness=thickness,
-                              color=color, kind=kind)
+                              color=color, kind=kind, dxf=dxf)
 
 
 def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile | None,
-                       thickness: float, color: tuple[float, float, float], kind: str) -> Part:
+                       thickness: float, color: tuple[float, float, float], kind: str,
+                       dxf: bool = False) -> Part:
     """Check a manifold3d solid and turn it into a Part (float64 mesh)."""
     status = solid.status()
     if status != m3d.Error.NoError:
@@ -85,4 +94,16 @@ def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile 
     verts = np.asarray(mesh.vert_properties, dtype=np.float64)[:, :3]
     faces = np.asarray(mesh.tri_verts, dtype=np.int32)
     return Part(name=name, vertices=np.ascontiguousarray(verts), faces=faces, profile=profile,
-                thickness=thickness, color=color, kind=kind, volume=float(solid.volume()))
+                thickness=thickness, color=color, kind=kind, volume=float(solid.volume()),
+                dxf=dxf and profile is not None)
+
+
+def cylinder_z(radius: float, z0: float, z1: float, tol: float) -> m3d.Manifold:
+    """A solid cylinder on the z axis from z0 to z1 (mm), faceted within ``tol`` (mm)."""
+    n = max(8, arc_segments(radius, 2 * math.pi, tol))
+    return m3d.Manifold.cylinder(z1 - z0, radius, radius, n).translate((0.0, 0.0, z0))
+
+
+def cylinder_x(radius: float, x0: float, x1: float, tol: float, *, z: float = 0.0) -> m3d.Manifold:
+    """A solid cylinder on a line parallel to x (through (0, 0, z)) from x0 to x1 (mm)."""
+    return cylinder_z(radius, x0, x1, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z))

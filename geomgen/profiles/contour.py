@@ -134,3 +134,28 @@ def rotate_points(xy: np.ndarray, angle: float) -> np.ndarray:
     """Rotate (n, 2) points by ``angle`` rad about the origin."""
     c, s = math.cos(angle), math.sin(angle)
     return xy @ np.array([[c, s], [-s, c]])
+
+
+def split_arcs(contour: Contour, tol: float) -> Contour:
+    """The same contour with each arc split into sub-arcs whose chords sag <= ``tol`` (mm).
+
+    Readers that honour bulges still get true arcs; readers that ignore them (OpenSCAD
+    2021 reads every bulged segment as its chord) get the shape within ``tol``.
+    """
+    xy_out: list[np.ndarray] = []
+    b_out: list[float] = []
+    n = len(contour.xy)
+    for i in range(n):
+        p0, b = contour.xy[i], float(contour.bulge[i])
+        if b == 0.0:
+            xy_out.append(p0)
+            b_out.append(0.0)
+            continue
+        centre, r, a0, sweep = bulge_arc(p0, contour.xy[(i + 1) % n], b)
+        k = arc_segments(r, sweep, tol)
+        sub = math.tan(sweep / k / 4.0)
+        for j in range(k):
+            a = a0 + sweep * j / k
+            xy_out.append(p0 if j == 0 else centre + r * np.array([math.cos(a), math.sin(a)]))
+            b_out.append(sub)
+    return Contour(np.array(xy_out), np.array(b_out))

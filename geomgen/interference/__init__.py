@@ -1,0 +1,1 @@
+"""The interference sweep: python-fcl distance and collision over a phase grid, for any mechanism."""

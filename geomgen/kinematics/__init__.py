@@ -1,0 +1,1 @@
+"""Kinematics: pure numpy motion models, one module per mechanism."""

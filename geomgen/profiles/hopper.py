@@ -1,0 +1,86 @@
+"""The seed hopper's cross-section, shaped to the space the needles leave free.
+
+The hopper is the strip of the disc of diameter Dc between its floor and floor + Hc,
+less the region every needle sweeps over a whole carrier turn, grown by the
+clearance.  So the floor follows the needle tips' arc (S2 outside S1) and the walls
+follow the needles; the disc keeps it inside the manifolds' ring (radius
+R1 - tube radius) when Dc is small enough, and the sweep checks that it is.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from geomgen.kinematics.seedmeter import needle_angles, planet_centres
+from geomgen.profiles.shapes import contour_polygon, strip_of_disc
+
+
+@dataclass(frozen=True)
+class HopperSection:
+    """The hopper cross-section in the machine x-y plane, mm.
+
+    Attributes:
+        trough: the trough's solid cross-section (floor and side walls).
+        end_plate: the end plates' outline (the strip of the disc), as a shapely polygon.
+        floor_y: the floor's top at its lowest point, mm.
+        bottom_y, top_y: the hopper's overall bottom and top, mm.
+        lowest_tip_y: the lowest point of the tips in the hopper, mm.
+    """
+
+    trough: shapely.Polygon
+    end_plate: shapely.Polygon
+    floor_y: float
+    bottom_y: float
+    top_y: float
+    lowest_tip_y: float
+
+
+def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
+                 step_deg: float = 0.25, psi_range: tuple[float, float] = (0.0, 360.0),
+                 ratio: float = 2.0) -> shapely.Geometry:
+    """The x-y region one needle covers as its carrier angle runs over ``psi_range`` (deg).
+
+    Each pose is the needle as a flat-ended strip from the manifold axis to the tip.
+    """
+    psi = np.radians(np.arange(psi_range[0], psi_range[1] + step_deg / 2, step_deg))
+    c = planet_centres(R1, psi)
+    d = needle_angles(psi, phi0_deg, ratio)
+    tips = c + L * np.column_stack([np.cos(d), np.sin(d)])
+    lines = shapely.linestrings(np.stack([c, tips], axis=1))
+    return shapely.union_all(shapely.buffer(lines, needle_radius, cap_style="flat"))
+
+
+def hopper_section(*, R1: float, L: float, needle_radius: float, phi0_deg: float, Dc: float,
+                   Hc: float, clearance: float, wall: float, tol: float, ratio: float = 2.0) -> HopperSection:
+    """Shape the hopper to the needles' free space.
+
+    Args:
+        R1: carrier radius, mm.  L: needle length, mm.  needle_radius: needle outside radius, mm.
+        phi0_deg: initial phase angle (eq. 6), deg.
+        Dc: overall width (the disc's diameter), mm.  Hc: overall height, mm.
+        clearance: gap kept from every needle, mm.  wall: floor thickness, mm.
+        tol: simplification tolerance of the swept outline, mm.
+
+    Raises:
+        ValueError: the hopper leaves no solid floor, or does not fit its own width.
+    """
+    upper = needle_sweep(R1, L, needle_radius, phi0_deg, psi_range=(0.0, 180.0), ratio=ratio)
+    lowest_tip = float(upper.bounds[1])
+    floor_y = lowest_tip - clearance
+    bottom_y = floor_y - wall
+    top_y = bottom_y + Hc
+    radius = Dc / 2.0
+    if not -radius < bottom_y < top_y < radius:
+        raise ValueError(f"a hopper {Hc:g} high from y = {bottom_y:.1f} does not fit a width of {Dc:g}")
+    outline = contour_polygon(strip_of_disc(radius, bottom_y, top_y), tol)
+    sweep = needle_sweep(R1, L, needle_radius, phi0_deg, ratio=ratio).simplify(tol)
+    trough = outline.difference(sweep.buffer(clearance, quad_segs=16))
+    if trough.geom_type == "MultiPolygon":
+        trough = max(trough.geoms, key=lambda g: g.area)
+    if trough.is_empty or trough.bounds[1] > bottom_y + 1e-6:
+        raise ValueError("the needles' sweep leaves the hopper no floor")
+    return HopperSection(trough=trough, end_plate=outline, floor_y=floor_y, bottom_y=bottom_y,
+                         top_y=top_y, lowest_tip_y=lowest_tip)
