@@ -91,7 +91,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     step = float(step_deg if step_deg is not None else params.output.sweep_step)
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
-    results = sweep(assembly, phases, curve_every=0, progress=progress)
+    results = sweep(assembly, phases, progress=progress)
     try:
         tmp = folder.begin(target)
     except ParamError as exc:

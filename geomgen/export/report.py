@@ -126,7 +126,7 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
                 f"{len(inter['pairs'])} pairs checked at {inter['phases']} phases "
                 f"({inter['step_deg']:g} deg apart): {verdict}; smallest clearance "
                 f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). "
-                f"Clearances are the smallest over the sampled phases, to {inter['stats']['clearance_tolerance']}.",
+                f"Each clearance is the smallest over the sampled phases, to {inter['stats']['clearance_tolerance']}.",
                 "", "| a | b | kind | min clearance (mm) | at phase (deg) | collides |", "|---|---|---|---|---|---|"]
         for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
             flag = "**yes**" if pr["collides"] else "no"

@@ -363,7 +363,7 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
         "phases": int(len(phases_deg)),
         "pairs": [r.as_dict() for r in results],
         "stats": {"distance_queries": int(sum(r.distance_queries for r in results)),
-                  "clearance_tolerance": f"{ABS_TOL_MM} mm + {REL_TOL:.0%} of the clearance, over the sampled phases"},
+                  "clearance_tolerance": f"{ABS_TOL_MM} mm + {REL_TOL:.0%} of the clearance"},
     }
 
 
