@@ -126,6 +126,8 @@ def plot_clearances(curves: dict, path: Path) -> None:
     ax.set_xlabel("phase (deg)")
     ax.set_ylabel("clearance (mm)")
     ax.set_yscale("symlog", linthresh=1.0)
+    top = max(float(np.max(d)) for _, d in curves.values())
+    ax.set_ylim(-0.5, top * 1.5 + 1.0)
     ax.legend(fontsize=7, loc="best")
     ax.grid(True, lw=0.3)
     fig.tight_layout()

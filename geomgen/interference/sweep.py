@@ -367,14 +367,25 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
     }
 
 
+def _family(name: str) -> str:
+    """A part name without its side and number: ``right/planet_gear_2`` -> ``planet_gear``."""
+    return name.rsplit("/", 1)[-1].rstrip("0123456789").rstrip("_")
+
+
 def clearance_curves(assembly: Assembly, results: list[PairResult], phases_deg: np.ndarray, *,
-                     count: int = 6) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
-    """Exact clearance against phase for the ``count`` closest pairs (for the report's plots).
+                     count: int = 8) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
+    """Exact clearance against phase for the closest pair of each of the ``count`` closest
+    kinds of pair (for the report's plots).
 
     Returns:
         {(a, b): (phases (m,), clearances (m,))}; a colliding phase has clearance 0.
     """
-    ranked = sorted((r for r in results if r.kind != "joint"), key=lambda r: r.min_clearance_mm)[:count]
+    ranked, kinds = [], set()
+    for r in sorted((r for r in results if r.kind != "joint"), key=lambda r: r.min_clearance_mm):
+        kind = tuple(_family(n) for n in (r.a, r.b))      # one curve per kind of pair
+        if kind not in kinds and len(ranked) < count:
+            kinds.add(kind)
+            ranked.append(r)
     names = {n for r in ranked for n in (r.a, r.b)}
     bodies = {p.name: _body(p) for p in assembly.parts if p.name in names}
     poses = assembly.motion(np.asarray(phases_deg, dtype=float))
