@@ -21,7 +21,6 @@ from typing import Callable
 import fcl
 import manifold3d as m3d
 import numpy as np
-import trimesh
 
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses
 from geomgen.parts.solid import Part
@@ -103,7 +102,6 @@ class _Body:
     obj: fcl.CollisionObject
     corners: np.ndarray          # (s, 8, 3) local box corners of each slab
     rings: np.ndarray            # (s, 4): r_min, r_max about the local z axis, z0, z1
-    mesh: trimesh.Trimesh
 
 
 def _axis_distance(tri: np.ndarray) -> np.ndarray:
@@ -173,8 +171,7 @@ def _body(part: Part) -> _Body:
     boxes, rings = slab_boxes(part.vertices, part.faces)
     idx = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
     corners = np.stack([np.stack([b[idx[:, 0], 0], b[idx[:, 1], 1], b[idx[:, 2], 2]], axis=1) for b in boxes])
-    mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
-    return _Body(part, bvh, fcl.CollisionObject(bvh, fcl.Transform()), corners, rings, mesh)
+    return _Body(part, bvh, fcl.CollisionObject(bvh, fcl.Transform()), corners, rings)
 
 
 def _world_boxes(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -229,12 +226,23 @@ def _collide(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> bool:
     return fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()) > 0
 
 
+def winding_number(point: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> float:
+    """Generalised winding number of a closed, outward-wound mesh about ``point`` (3,):
+    1 inside, 0 outside (the sum of the triangles' signed solid angles over 4 pi)."""
+    a, b, c = (vertices[faces[:, k]] - point for k in range(3))
+    la, lb, lc = (np.linalg.norm(v, axis=1) for v in (a, b, c))
+    det = np.einsum("ij,ij->i", a, np.cross(b, c))
+    den = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
+           + np.einsum("ij,ij->i", c, a) * lb)
+    return float(np.sum(2.0 * np.arctan2(det, den)) / (4.0 * np.pi))
+
+
 def _inside(inner: _Body, outer: _Body, mi: np.ndarray, mo: np.ndarray) -> bool:
     """Whether a vertex of ``inner`` lies inside ``outer`` (both placed)."""
     p = inner.part.vertices[:1]
     world = p @ mi[:3, :3].T + mi[:3, 3]
     local = (world - mo[:3, 3]) @ mo[:3, :3]
-    return bool(outer.mesh.contains(local)[0])
+    return winding_number(local[0], outer.part.vertices, outer.part.faces) > 0.5
 
 
 def _manifold(body: _Body, m: np.ndarray) -> m3d.Manifold:
@@ -249,10 +257,13 @@ def _penetration(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> tuple[fl
     vol = float(inter.volume())
     if vol <= 0.0:
         return 0.0, 0.0, ma[:3, 3].copy()
-    mesh = inter.to_mesh64()
-    tm = trimesh.Trimesh(np.asarray(mesh.vert_properties)[:, :3], np.asarray(mesh.tri_verts), process=False)
-    depth = float(np.min(tm.bounding_box_oriented.primitive.extents))
-    return vol, depth, tm.bounds.mean(axis=0)
+    pts = np.asarray(inter.to_mesh64().vert_properties)[:, :3]
+    # thinnest extent along the intersection's principal axes
+    centred = pts - pts.mean(axis=0)
+    _, _, axes = np.linalg.svd(centred, full_matrices=False)
+    proj = centred @ axes.T
+    depth = float(np.min(proj.max(axis=0) - proj.min(axis=0)))
+    return vol, depth, (pts.min(axis=0) + pts.max(axis=0)) / 2.0
 
 
 def sweep(assembly: Assembly, phases_deg: np.ndarray, *, curve_every: int = 0,
@@ -280,7 +291,7 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *, curve_every: int = 0,
                 shared[key] = _body(p)
             s = shared[key]
             bodies[p.name] = _Body(p, s.geom, fcl.CollisionObject(s.geom, fcl.Transform()), s.corners,
-                                   s.rings, s.mesh)
+                                   s.rings)
     poses: dict[str, Poses] = assembly.motion(phases)
     mats = {n: poses[n].matrices() for n in bodies}
     boxes = {n: _world_boxes(bodies[n].corners, mats[n]) for n in bodies}
