@@ -50,7 +50,8 @@ class PairResult:
         contained: one part lies wholly inside the other at some phase.
         colliding_phases_deg: every sampled phase where they overlap.
         penetration_volume_mm3: intersection volume at the worst phase (colliding pairs).
-        curve: (phases, clearances) where the distance was computed, for plots.
+        distance_queries: narrow-phase distance queries spent on the pair.
+        point: centre of the intersection at the worst phase (colliding pairs), mm.
     """
 
     a: str
@@ -64,7 +65,6 @@ class PairResult:
     penetration_volume_mm3: float = 0.0
     distance_queries: int = 0
     point: tuple[float, float, float] | None = None
-    curve: tuple[np.ndarray, np.ndarray] = (np.zeros(0), np.zeros(0))
 
     def as_dict(self) -> dict:
         """The report.json entry."""
@@ -266,15 +266,13 @@ def _penetration(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> tuple[fl
     return vol, depth, (pts.min(axis=0) + pts.max(axis=0)) / 2.0
 
 
-def sweep(assembly: Assembly, phases_deg: np.ndarray, *, curve_every: int = 0,
+def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
           progress: Progress = lambda s: None) -> list[PairResult]:
     """Check every pair of ``assembly`` at ``phases_deg``.
 
     Args:
         assembly: parts, motion and pairs.
         phases_deg: (n,) phases to sample, deg.
-        curve_every: also compute the exact clearance at every k-th phase for the
-            clearance-against-phase plots (0: none beyond what the minimum needs).
         progress: called with a short status as pairs finish.
 
     Returns:
@@ -297,13 +295,13 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *, curve_every: int = 0,
     boxes = {n: _world_boxes(bodies[n].corners, mats[n]) for n in bodies}
     results = []
     for k, pair in enumerate(assembly.pairs, start=1):
-        results.append(_sweep_pair(pair, bodies, mats, boxes, phases, curve_every))
+        results.append(_sweep_pair(pair, bodies, mats, boxes, phases))
         if k % 5 == 0 or k == len(assembly.pairs):
             progress(f"interference {k}/{len(assembly.pairs)} pairs")
     return results
 
 
-def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases, curve_every) -> PairResult:
+def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
     a, b = bodies[pair.a], bodies[pair.b]
     ma, mb = mats[pair.a], mats[pair.b]
     bound = _lower_bound(boxes[pair.a], boxes[pair.b], a.rings, b.rings, ma, mb)
@@ -321,11 +319,6 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases, curve_every) -> Pai
                 (_boxes_hold(boxes[pair.b], boxes[pair.a], i) and _inside(b, a, mb[i], ma[i]))):
             hits.append(int(i))
             contained = True
-    queries = 0
-    curve_idx = np.arange(0, len(phases), curve_every) if curve_every else np.zeros(0, dtype=int)
-    if pair.kind == "joint":
-        curve_idx = np.zeros(0, dtype=int)
-    dist = np.full(len(phases), np.nan)
     if hits:
         hits.sort()
         sample = hits if len(hits) <= 5 else [hits[j] for j in np.linspace(0, len(hits) - 1, 5).astype(int)]
@@ -333,16 +326,8 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases, curve_every) -> Pai
         (vol, depth, centre), worst = max(pen, key=lambda t: t[0][0])
         if contained and vol == 0.0:
             depth = 0.0
-        for i in curve_idx:
-            dist[i] = 0.0 if i in hits else _distance(a, b, ma[i], mb[i])
-        dist[hits] = 0.0
         return PairResult(pair.a, pair.b, pair.kind, -depth, float(phases[worst]), True, contained,
-                          [float(phases[i]) for i in hits], vol, len(curve_idx),
-                          tuple(map(float, centre)),
-                          (phases[~np.isnan(dist)], dist[~np.isnan(dist)]))
-    for i in curve_idx:
-        dist[i] = _distance(a, b, ma[i], mb[i])
-        queries += 1
+                          [float(phases[i]) for i in hits], vol, 0, tuple(map(float, centre)))
     if pair.kind == "joint":
         order = checked
     elif pair.period_deg:
@@ -351,17 +336,16 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases, curve_every) -> Pai
         order = order[np.argsort(bound[order], kind="stable")]
     else:
         order = np.argsort(bound, kind="stable")
-    best = np.nanmin(dist) if np.isfinite(dist).any() else math.inf
+    best, where, queries = math.inf, int(order[0]), 0
     for i in order:
         if bound[i] >= best - slack(best):
             break
-        if np.isnan(dist[i]):
-            dist[i] = _distance(a, b, ma[i], mb[i])
-            queries += 1
-            best = min(best, dist[i])
-    j = int(np.nanargmin(dist))
-    return PairResult(pair.a, pair.b, pair.kind, float(dist[j]), float(phases[j]), False,
-                      distance_queries=queries, curve=(phases[~np.isnan(dist)], dist[~np.isnan(dist)]))
+        d = _distance(a, b, ma[i], mb[i])
+        queries += 1
+        if d < best:
+            best, where = d, int(i)
+    return PairResult(pair.a, pair.b, pair.kind, float(best), float(phases[where]), False,
+                      distance_queries=queries)
 
 
 def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
