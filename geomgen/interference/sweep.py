@@ -23,19 +23,17 @@ import manifold3d as m3d
 import numpy as np
 
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses
-from geomgen.parts.solid import Part
+from geomgen.parts.solid import Part, inflated_plate
 
 Progress = Callable[[str], None]
 
 ABS_TOL_MM = 0.01
-REL_TOL = 0.01
 
 
 def slack(clearance: float) -> float:
     """How far (mm) a reported minimum clearance may exceed the smallest over the sampled
-    phases: 0.01 mm plus 1 % of the clearance (the search stops once no phase left can
-    beat the best found by more than this)."""
-    return ABS_TOL_MM + REL_TOL * max(clearance, 0.0) if math.isfinite(clearance) else 0.0
+    phases (the search stops once no phase left can beat the best found by more than this)."""
+    return ABS_TOL_MM if math.isfinite(clearance) else 0.0
 
 
 @dataclass
@@ -321,7 +319,7 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
             contained = True
     if hits:
         hits.sort()
-        sample = hits if len(hits) <= 5 else [hits[j] for j in np.linspace(0, len(hits) - 1, 5).astype(int)]
+        sample = hits if len(hits) <= 3 else [hits[j] for j in np.linspace(0, len(hits) - 1, 3).astype(int)]
         pen = [(_penetration(a, b, ma[i], mb[i]), i) for i in sample]
         (vol, depth, centre), worst = max(pen, key=lambda t: t[0][0])
         if contained and vol == 0.0:
@@ -336,16 +334,57 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
         order = order[np.argsort(bound[order], kind="stable")]
     else:
         order = np.argsort(bound, kind="stable")
+    if len(order) > 16:
+        # a coarse pass first finds a good best early, so the bounds and the grown plate
+        # then skip most of the rest
+        coarse = order[order % 8 == 0]
+        order = np.concatenate([coarse, order[order % 8 != 0]])
     best, where, queries = math.inf, int(order[0]), 0
+    twin, builds = None, 0    # a plate of the pair grown short of the threshold: a cheap test
     for i in order:
-        if bound[i] >= best - slack(best):
-            break
+        threshold = best - slack(best)
+        if bound[i] >= threshold:
+            continue
+        if queries >= 4 and pair.kind != "joint" and builds < 3 and (twin is None or twin[0] > threshold):
+            # built once a few distances are known, a little short so that later gains keep it valid
+            twin = _twin(a, b, ma, mb, 0.9 * best - 2.0 * slack(best))
+            builds += 1
+        if twin is not None and twin[0] <= threshold and twin[1].clear_of(i):
+            continue
         d = _distance(a, b, ma[i], mb[i])
         queries += 1
         if d < best:
             best, where = d, int(i)
     return PairResult(pair.a, pair.b, pair.kind, float(best), float(phases[where]), False,
                       distance_queries=queries)
+
+
+class _TwinCheck:
+    """``collide`` against a plate grown by delta: no contact (and not inside it) means the
+    other part is more than delta from the plate."""
+
+    def __init__(self, other: _Body, grown: _Body, mo: np.ndarray, mg: np.ndarray) -> None:
+        self.other, self.grown, self.mo, self.mg = other, grown, mo, mg
+        self.boxes_o = _world_boxes(other.corners, mo)
+        self.boxes_g = _world_boxes(grown.corners, mg)
+
+    def clear_of(self, i: int) -> bool:
+        if _collide(self.other, self.grown, self.mo[i], self.mg[i]):
+            return False
+        if _boxes_hold(self.boxes_o, self.boxes_g, i) and _inside(self.other, self.grown, self.mo[i], self.mg[i]):
+            return False
+        return True
+
+
+def _twin(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray, delta: float):
+    """(delta, check) for the pair's plate grown by ``delta``, or None."""
+    if delta <= 0:
+        return None
+    for plate, other, mp, mo in ((b, a, mb, ma), (a, b, ma, mb)):
+        grown = inflated_plate(plate.part, delta)
+        if grown is not None:
+            return delta, _TwinCheck(other, _body(grown), mo, mp)
+    return None
 
 
 def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
@@ -358,7 +397,7 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
         "phases": int(len(phases_deg)),
         "pairs": [r.as_dict() for r in results],
         "stats": {"distance_queries": int(sum(r.distance_queries for r in results)),
-                  "clearance_tolerance": f"{ABS_TOL_MM} mm + {REL_TOL:.0%} of the clearance"},
+                  "clearance_tolerance": f"{ABS_TOL_MM} mm"},
     }
 
 

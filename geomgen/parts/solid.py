@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import manifold3d as m3d
 import numpy as np
@@ -25,6 +25,7 @@ class Part:
         kind: a short word for the report (``"gear"``, ``"plate"``).
         volume: the solid's volume, mm^3.
         dxf: whether the part is cut from plate and gets a DXF.
+        tol: the chordal tolerance its profile was tessellated with, mm (plates).
     """
 
     name: str
@@ -36,6 +37,7 @@ class Part:
     kind: str
     volume: float
     dxf: bool = True
+    tol: float = 0.0
 
 
 class SolidError(RuntimeError):
@@ -77,8 +79,9 @@ def extrude_plate(name: str, profile: PlateProfile, thickness: float, *, tol: fl
     if cs.is_empty() or cs.area() <= 0:
         raise SolidError(f"{name}: the 2D profile is empty (wrong winding or self-intersection)")
     solid = m3d.Manifold.extrude(cs, thickness)
-    return part_from_manifold(name, solid, profile=profile, thickness=thickness,
+    part = part_from_manifold(name, solid, profile=profile, thickness=thickness,
                               color=color, kind=kind, dxf=dxf)
+    return replace(part, tol=tol)
 
 
 def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile | None,
@@ -107,3 +110,16 @@ def cylinder_z(radius: float, z0: float, z1: float, tol: float) -> m3d.Manifold:
 def cylinder_x(radius: float, x0: float, x1: float, tol: float, *, z: float = 0.0) -> m3d.Manifold:
     """A solid cylinder on a line parallel to x (through (0, 0, z)) from x0 to x1 (mm)."""
     return cylinder_z(radius, x0, x1, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z))
+
+
+def inflated_plate(part: Part, delta: float) -> Part | None:
+    """The plate part grown by ``delta`` mm all round: its tessellated profile offset with
+    mitred corners (which holds the round offset) and its thickness grown by delta on each
+    face.  Anything that misses it is more than delta from the part.  None for parts that
+    are not plates."""
+    if part.profile is None or part.thickness <= 0 or part.tol <= 0 or delta <= 0:
+        return None
+    cs = cross_section(part.profile, part.tol).offset(delta, m3d.JoinType.Miter, 2.0)
+    solid = m3d.Manifold.extrude(cs, part.thickness + 2.0 * delta).translate((0.0, 0.0, -delta))
+    return part_from_manifold(part.name + "+", solid, profile=None, thickness=0.0,
+                              color=part.color, kind=part.kind)
