@@ -10,14 +10,16 @@ from geomgen.export import folder
 from geomgen.export.dxf import KerfError, write_dxf
 import numpy as np
 
-from geomgen.export.plots import plot_clearances, plot_gear_mesh, plot_seedmeter_paths
+from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_planter_paths,
+                                  plot_seedmeter_paths)
 from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
 from geomgen.export.usd import write_usd
-from geomgen.mechanisms import seedmeter
+from geomgen.mechanisms import planter, seedmeter
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
+from geomgen.params.planter import PlanterParams
 from geomgen.params.seedmeter import SeedMeterParams
 
 FORMATS = ("stl", "dxf", "usd")
@@ -37,9 +39,11 @@ def build(params: Params) -> Assembly:
     """
     if isinstance(params, SeedMeterParams):
         return seedmeter.build(params)
+    if isinstance(params, PlanterParams):
+        return planter.build(params)
     raise ParamError(f"the {params.mechanism} parameters are valid, but generating a "
-                     f"{params.mechanism} is not available in this version; the seed meter is",
-                     key="mechanism", allowed='"seedmeter"')
+                     f"{params.mechanism} is not available in this version; the seed meter and "
+                     f"the planter are", key="mechanism", allowed='"seedmeter", "planter"')
 
 
 def safe_name(part: str) -> str:
@@ -165,6 +169,13 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         plot_seedmeter_paths(assembly, params, tmp / "tip_path.png")
         record("tip_path.png", "plot", "")
         images.append(("Needle-tip path and hopper (cf. seed 002, Fig. 11b)", "tip_path.png"))
+    if assembly.mechanism == "planter":
+        plot_planter_paths(assembly, params, tmp / "tip_paths.png")
+        record("tip_paths.png", "plot", "")
+        images.append(("Duckbill tip paths P and Q at each spacing (cf. seed 000, Fig. 10)", "tip_paths.png"))
+        plot_cam(assembly, tmp / "cam.png")
+        record("cam.png", "plot", "")
+        images.append(("Cam law, pressure angle and profile", "cam.png"))
     curve_step = max(5.0, float(phases[1] - phases[0]) if len(phases) > 1 else 5.0)
     curves = clearance_curves(assembly, results, np.arange(0.0, assembly.cycle_deg, curve_step))
     if curves:

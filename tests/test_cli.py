@@ -83,9 +83,9 @@ def test_check_writes_the_report_alone(tmp_path):
 
 
 def test_not_yet_generated_mechanism_is_refused(tmp_path):
-    r = geomgen("generate", str(TEMPLATES / "planter.toml"), "--out", str(tmp_path / "p"))
+    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(tmp_path / "p"))
     assert r.returncode == 2
-    assert "planter" in r.stderr
+    assert "pickup" in r.stderr
     assert not (tmp_path / "p").exists()
 
 

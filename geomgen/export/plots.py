@@ -133,3 +133,54 @@ def plot_clearances(curves: dict, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=100, metadata=_PNG_META)
     plt.close(fig)
+
+
+def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
+    """P and Q absolute paths for each spacing with the ridge surface and the planted plug
+    (like seed 000, Fig. 10), to ``path`` (PNG)."""
+    paths = assembly.extra["paths"]
+    fig, axes = plt.subplots(1, len(paths), figsize=(5 * len(paths), 6), squeeze=False)
+    for ax, (S, info) in zip(axes[0], paths.items()):
+        P, Q = info["P"], info["Q"]
+        ax.plot(Q[:, 0], Q[:, 1], color="tab:blue", lw=1.0, label="back tip Q")
+        ax.plot(P[:, 0], P[:, 1], color="tab:red", lw=1.0, label="front tip P")
+        surface = min(P[:, 1].min(), Q[:, 1].min()) + params.operation.depth
+        ax.axhline(surface, color="saddlebrown", lw=0.8, ls="--", label="ridge surface")
+        r, h = params.plug.diameter / 2.0, params.plug.height
+        x0, y0 = info["plant_x"], info["bottom_y"]
+        ax.add_patch(plt.Rectangle((x0 - r, y0), 2 * r, h, color="tab:green", alpha=0.4, label="plug"))
+        ax.set_aspect("equal")
+        ax.set_title(f"S = {S:g} mm, lambda = {2 * np.pi * params.gear_train.Rd / (params.gear_train.n_arms * S):.3f}")
+        ax.set_xlabel("x, forward (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    plt.close(fig)
+
+
+def plot_cam(assembly: Assembly, path: Path) -> None:
+    """The cam's lift law, pressure angle, and pitch and working profiles, to ``path`` (PNG)."""
+    cam = assembly.extra["cam"]
+    st = assembly.extra["state"]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
+    ph = np.arange(0.0, 360.0, 0.25)
+    axes[0].plot(ph, st["s"] - st["s"][0] if len(st["s"]) else ph, color="tab:blue", label="push rod lift (mm)")
+    axes[0].plot(ph, np.degrees(st["theta1"]), color="tab:orange", label="theta1 (deg)")
+    axes[0].plot(ph, np.degrees(st["theta2"]), color="tab:green", label="theta2 (deg)")
+    axes[0].set_xlabel("carrier phase (deg)")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("cam law and plate turns")
+    axes[1].plot(cam.phase_deg, cam.pressure_angle_deg, color="tab:red")
+    axes[1].axhline(30.0, color="k", ls="--", lw=0.8)
+    axes[1].set_xlabel("carrier phase (deg)")
+    axes[1].set_ylabel("pressure angle (deg)")
+    axes[1].set_title(f"pressure angle, max {cam.max_pressure_angle_deg:.1f} deg")
+    axes[2].plot(cam.pitch[:, 0], cam.pitch[:, 1], "k--", lw=0.8, label="pitch curve")
+    axes[2].plot(cam.working[:, 0], cam.working[:, 1], color="tab:olive", lw=1.2, label="working profile")
+    axes[2].set_aspect("equal")
+    axes[2].legend(fontsize=8)
+    axes[2].set_title("cam (arm frame at phase 0)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    plt.close(fig)

@@ -304,6 +304,10 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
     ma, mb = mats[pair.a], mats[pair.b]
     bound = _lower_bound(boxes[pair.a], boxes[pair.b], a.rings, b.rings, ma, mb)
     checked = np.arange(len(phases))
+    if pair.window_deg is not None:
+        lo, hi = pair.window_deg
+        checked = checked[(phases >= lo) & (phases <= hi)]
+        bound = np.where((phases >= lo) & (phases <= hi), bound, np.inf)
     if pair.kind == "joint":
         # a turn about the common axis: the same contact state all round; check 8 phases
         checked = np.unique(np.linspace(0, len(phases) - 1, 8).astype(int))
@@ -355,6 +359,9 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
         queries += 1
         if d < best:
             best, where = d, int(i)
+    if not math.isfinite(best):       # nothing within the window came close enough to ask
+        where = int(checked[np.argmin(bound[checked])]) if len(checked) else 0
+        best = float(bound[where]) if len(checked) else math.inf
     return PairResult(pair.a, pair.b, pair.kind, float(best), float(phases[where]), False,
                       distance_queries=queries)
 

@@ -69,12 +69,15 @@ class PairSpec:
         common axis, so checked for overlap at every phase and measured once.
     period_deg: the relative motion repeats after this phase (a gear mesh: one tooth),
         so the gap is measured over one period; overlap is still checked at every phase.
+    window_deg: (start, end) phases, deg, outside which the pair is not checked (a
+        planted plug exists only after planting); None for the whole cycle.
     """
 
     a: str
     b: str
     kind: str = "clearance"
     period_deg: float | None = None
+    window_deg: tuple[float, float] | None = None
 
 
 Motion = Callable[[np.ndarray], dict[str, Poses]]

@@ -43,7 +43,7 @@ class CamLaw(Table):
     ret: float = Field(gt=0.0, lt=360.0, description="return duration, deg")
     stroke: float = Field(gt=0.0, le=100.0, description="push rod stroke, mm")
     roller_radius: Length = Field(description="roller radius, mm")
-    base_radius: Length = Field(description="cam base circle radius (pitch curve), mm")
+    max_pressure_angle: float = Field(30.0, gt=0.0, lt=90.0, description="pressure angle flagged above, deg")
 
 
 class Operation(Table):

@@ -1,0 +1,430 @@
+"""Planetary-gear duckbill planting mechanism (seed 000): parts, motion, checked pairs, metrics.
+
+Machine frame: x forward, y up, z lateral; the sun gear is fixed at the origin A and
+the carrier turns clockwise.  Arm k (1, 2) hangs from planet shaft B_k at carrier angle
+-phase + 180 (k - 1) deg.  Sun, idler and planet are collinear on each side; the planet
+has the sun's tooth count, so the arm translates (the planet's turn is computed from
+the train, not assumed).  In each arm frame (origin B, x forward, y up) the cam turns
+with the carrier, the push rod translates along y = 0, the back duckbill turns about
+C by -theta1 and the front duckbill about D by +theta2 (``geomgen.kinematics.planter``).
+
+Along z: the carrier plate, the gears, the arm plate, cam and push rod, the back and
+the front duckbill plates, and the duckbill sheets, in which both arms work (the row
+plane).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import shapely
+
+from geomgen.kinematics import planter as kin
+from geomgen.kinematics.cam import CamCycle, lift, synthesise
+from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.params.errors import GeometryError
+from geomgen.params.planter import PlanterParams
+from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold
+from geomgen.profiles.contour import Circle, Contour, PlateProfile
+from geomgen.profiles.gear import GearSpec, gear_outline, radii
+from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation
+from geomgen.profiles.shapes import polygon_contours
+
+GEAR_COLOR = (0.62, 0.64, 0.68)
+ARM_COLORS = ((0.20, 0.45, 0.80), (0.85, 0.45, 0.20))
+CARRIER_COLOR = (0.90, 0.75, 0.30)
+PLUG_COLOR = (0.45, 0.30, 0.15)
+
+
+def arm_geometry(p: PlanterParams) -> kin.ArmGeometry:
+    """The opening linkage of the template (mm, rad)."""
+    a = p.arm
+    return kin.ArmGeometry(a.L1, a.L2, a.L3, a.L4, math.radians(a.alpha), math.radians(a.beta), a.C, a.D)
+
+
+def cam_cycle(p: PlanterParams) -> CamCycle:
+    """The push rod's lift law of the template."""
+    c = p.cam
+    try:
+        return CamCycle(c.law, c.rise_start, c.rise, c.open_dwell, c.ret, c.stroke)
+    except ValueError as exc:
+        raise GeometryError(str(exc), key="cam.rise", allowed="rise + open_dwell + ret <= 360 deg") from None
+
+
+def arm_state(p: PlanterParams, phase_deg: np.ndarray) -> dict[str, np.ndarray]:
+    """Roller position s (mm), theta1, theta2 (rad), tips P and Q (n, 2) in the arm frame.
+
+    Raises:
+        GeometryError: the cam law drives the roller past the lever's reach (arccos domain).
+    """
+    g = arm_geometry(p)
+    h, _, _ = lift(cam_cycle(p), phase_deg)
+    s = g.s_closed + h
+    lo, hi = g.s_range
+    if s.max() > hi + 1e-9 or s.min() < lo - 1e-9:
+        raise GeometryError(
+            f"the cam stroke drives the roller to {s.max():.2f} mm from B, past the lever's reach "
+            f"({lo:g} to {hi:g} mm): theta1 = arccos((xC - s - L1) / L2) has no solution",
+            key="cam.stroke", allowed=f"<= {hi - g.s_closed:.3f} mm")
+    t1 = kin.theta1(g, s)
+    t2 = kin.theta2(g, t1)
+    P, Q = kin.tips(g, t1, t2)
+    return {"s": s, "theta1": t1, "theta2": t2, "P": P, "Q": Q}
+
+
+def gear_specs(p: PlanterParams) -> tuple[GearSpec, GearSpec, GearSpec]:
+    """Sun, idler and planet, each thinned by half the mesh backlash."""
+    gt = p.gear_train
+    common = dict(m=gt.m, alpha=math.radians(gt.alpha), ha=gt.ha, hf=gt.hf, rho_f=gt.rho_f,
+                  thinning=gt.backlash / 2.0)
+    return (GearSpec(z=gt.z_sun, **common), GearSpec(z=gt.z_idler, **common), GearSpec(z=gt.z_planet, **common))
+
+
+def planet_turn_ratio(p: PlanterParams) -> float:
+    """The planet's absolute turn per carrier turn through the idler: 1 - z_sun / z_planet."""
+    gt = p.gear_train
+    return 1.0 - gt.z_sun / gt.z_planet
+
+
+def _hull(points: list[tuple[float, float]], r: float) -> shapely.Polygon:
+    return shapely.MultiPoint(points).buffer(r, quad_segs=16).convex_hull if len(points) > 1 else \
+        shapely.Point(points[0]).buffer(r, quad_segs=16)
+
+
+def _band(a: tuple[float, float], b: tuple[float, float], width: float) -> shapely.Polygon:
+    return shapely.LineString([a, b]).buffer(width / 2.0, cap_style="flat")
+
+
+def _plate(name: str, poly: shapely.Geometry, holes: list[Circle], thickness: float, tol: float,
+           color, kind: str, label: str) -> Part:
+    outer, inner = polygon_contours(poly.simplify(tol / 2))
+    return extrude_plate(name, PlateProfile(outer, holes=inner, circles=tuple(holes), label=label),
+                         thickness, tol=tol, color=color, kind=kind)
+
+
+def _sheet(name: str, a: tuple[float, float], b: tuple[float, float], thickness: float, width: float,
+           tol: float, color) -> Part:
+    """A flat duckbill sheet along a-b in the x-y plane, ``width`` deep in z."""
+    poly = _band(a, b, thickness)
+    outer, _ = polygon_contours(poly)
+    return extrude_plate(name, PlateProfile(outer, label=name), width, tol=tol, color=color,
+                         kind="duckbill", dxf=False)
+
+
+def _shift_z(part: Part, dz: float) -> Part:
+    v = part.vertices.copy()
+    v[:, 2] += dz
+    return replace(part, vertices=v)
+
+
+def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickness=0.0) -> Part:
+    """One part from several solids (disjoint or not), by manifold3d union."""
+    import manifold3d as m3d
+    solid = None
+    for q in parts:
+        mesh = m3d.Mesh(vert_properties=np.asarray(q.vertices, dtype=np.float32),
+                        tri_verts=np.asarray(q.faces, dtype=np.uint32))
+        m = m3d.Manifold(mesh)
+        solid = m if solid is None else solid + m
+    return part_from_manifold(name, solid, profile=profile, thickness=thickness, color=color, kind=kind,
+                              dxf=profile is not None)
+
+
+def build(p: PlanterParams) -> Assembly:
+    """Build the planting mechanism.
+
+    Raises:
+        GeometryError: the gear train does not close on Rd, or the cam law leaves the
+            arccos domain.
+    """
+    gt, dk, tol = p.gear_train, p.duckbill, p.output.tolerance
+    g = arm_geometry(p)
+    sun, idler, planet = gear_specs(p)
+    if gt.z_planet != gt.z_sun:
+        raise GeometryError("the planet must have the sun's tooth count so that the arm stays level",
+                            key="gear_train.z_planet", allowed=f"{gt.z_sun}")
+    a1 = check_centre_distance(sun, idler, gt.m * (gt.z_sun + gt.z_idler) / 2, key="gear_train.z_idler",
+                               what="sun and idler")
+    a2 = check_centre_distance(idler, planet, gt.m * (gt.z_idler + gt.z_planet) / 2, key="gear_train.z_idler",
+                               what="idler and planet")
+    if abs(a1 + a2 - gt.Rd) > 1e-6:
+        raise GeometryError(
+            f"sun, idler and planet in line reach {a1 + a2:.4f} mm, not the carrier radius Rd = {gt.Rd:g} mm",
+            key="gear_train.Rd", allowed=f"{a1 + a2:.4f} mm, or tooth counts with m (z_sun + 2 z_idler + z_planet) / 2 = Rd")
+    ratio = planet_turn_ratio(p)
+    cyc = cam_cycle(p)
+    state0 = arm_state(p, np.arange(0.0, 360.0, 0.25))
+    cam = synthesise(cyc, g.s_closed, p.cam.roller_radius, direction=-1.0)
+    warnings = []
+    if cam.max_pressure_angle_deg > p.cam.max_pressure_angle:
+        warnings.append(f"cam pressure angle reaches {cam.max_pressure_angle_deg:.1f} deg, above "
+                        f"{p.cam.max_pressure_angle:g} deg")
+    if cam.undercut:
+        warnings.append("the cam's convex pitch radius drops below the roller radius: undercut")
+    if g.s_closed - p.cam.roller_radius <= 2.0:
+        raise GeometryError("the roller does not fit: the cam's base radius would be under 2 mm",
+                            key="cam.roller_radius", allowed=f"< {g.s_closed - 2.0:.2f} mm")
+
+    # z layers (mm)
+    z_car = (-7.0, -1.0)
+    z_gear = (0.0, gt.b)
+    z_arm = (gt.b + 1.0, gt.b + 1.0 + dk.plate_thickness)
+    z_cam = (z_arm[1] + 1.0, z_arm[1] + 1.0 + dk.plate_thickness)
+    z_back = (z_cam[1] + 1.0, z_cam[1] + 1.0 + dk.plate_thickness)
+    z_front = (z_back[1] + 1.0, z_back[1] + 1.0 + dk.plate_thickness)
+    z_sheet = (z_front[1] + 2.0, z_front[1] + 2.0 + dk.width)
+    pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
+
+    # gears
+    parts: list[Part] = []
+    gear_parts = {}
+    for key, spec in (("sun_gear", sun), ("idler", idler), ("planet", planet)):
+        outline, _ = gear_outline(spec, tol)
+        prof = PlateProfile(outline, circles=(Circle(0.0, 0.0, dk.pin_diameter / 2.0 + 2.0),),
+                            label=f"{key} m{gt.m:g} z{spec.z}")
+        gear_parts[key] = extrude_plate(key, prof, gt.b, tol=tol, color=GEAR_COLOR, kind="gear")
+    parts.append(gear_parts["sun_gear"])
+    parts += [replace(gear_parts["idler"], name=f"idler_{k}") for k in (1, 2)]
+    parts += [replace(gear_parts["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)]
+
+    # carrier: a bar through A and both B, bores for the shafts
+    reach = gt.Rd + radii(planet).ra
+    car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(planet).ra + 6.0)
+    car_holes = [Circle(x, 0.0, pin_r + 2.0) for x in (-gt.Rd, -a1, 0.0, a1, gt.Rd)]
+    parts.append(_plate("carrier_plate", car_poly, car_holes, z_car[1] - z_car[0], tol, CARRIER_COLOR,
+                        "plate", "carrier_plate"))
+
+    # per-arm parts, in the arm frame
+    C, D = g.C, g.D
+    E0 = tuple(kin.pin_E(g, np.zeros(1))[0])
+    F0 = (C[0] - g.L2 * math.cos(g.alpha), C[1] + g.L2 * math.sin(g.alpha))
+    arm_poly = _hull([(0.0, 0.0), C, D], 12.0)
+    arm_plate = _plate("arm_plate", arm_poly, [Circle(0.0, 0.0, pin_r + 2.0), Circle(*C, pin_r), Circle(*D, pin_r)],
+                       dk.plate_thickness, tol, (0.5, 0.5, 0.5), "plate", "arm_plate")
+    cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
+                        np.zeros(len(cam.working)))
+    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, 3.0),), label="cam"),
+                             dk.plate_thickness, tol=tol, color=(0.7, 0.7, 0.2), kind="cam")
+    rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), 8.0),
+                                  shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)])
+    rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, (0.3, 0.3, 0.3), "plate", "push_rod")
+    # back duckbill: lever plate C-F-E with a bore at C and a pin at E, and its sheet C -> Q
+    Qc = kin.tips(g, np.zeros(1), np.zeros(1))[1][0]
+    Pc = kin.tips(g, np.zeros(1), np.zeros(1))[0][0]
+    rel = lambda pt, o: (pt[0] - o[0], pt[1] - o[1])   # noqa: E731
+    back_plate = _plate("back_plate", _hull([(0.0, 0.0), rel(F0, C), rel(E0, C)], 7.0),
+                        [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, (0.2, 0.6, 0.6), "plate",
+                        "back_duckbill_plate")
+    pin = part_from_manifold("pin", cylinder_z(dk.pin_diameter / 2.0, z_back[0], z_front[1], tol).translate(
+        (rel(E0, C)[0], rel(E0, C)[1], 0.0)), profile=None, thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin")
+    back_sheet = _sheet("back_sheet", (0.0, 0.0), rel(Qc, C), dk.thickness, dk.width, tol, (0.2, 0.6, 0.6))
+    # front duckbill: plate around D with the slot for E, and its sheet D -> P
+    th1_all = state0["theta1"]
+    e_rel = kin.pin_E(g, th1_all) - np.asarray(D)
+    r_e = np.hypot(e_rel[:, 0], e_rel[:, 1])
+    u = np.asarray(rel(E0, D)) / math.hypot(*rel(E0, D))
+    slot_a = tuple(u * (r_e.min() - 0.5))
+    slot_b = tuple(u * (r_e.max() + 0.5))
+    slot = _band(slot_a, slot_b, 0.0).buffer(pin_r, quad_segs=16) if r_e.max() - r_e.min() > 0 else \
+        shapely.Point(slot_a).buffer(pin_r)
+    front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + 8.0))], 9.0).difference(slot)
+    front_plate = _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol,
+                         (0.6, 0.3, 0.6), "plate", "front_duckbill_plate")
+    front_sheet = _sheet("front_sheet", (0.0, 0.0), rel(Pc, D), dk.thickness, dk.width, tol, (0.6, 0.3, 0.6))
+
+    arm_parts = {}
+    for k in (1, 2):
+        col = ARM_COLORS[k - 1]
+        arm_parts[k] = {
+            "arm_plate": replace(_shift_z(arm_plate, z_arm[0]), name=f"arm{k}/arm_plate", color=col),
+            "cam": replace(_shift_z(cam_part, z_cam[0]), name=f"arm{k}/cam"),
+            "push_rod": replace(_shift_z(rod, z_cam[0]), name=f"arm{k}/push_rod"),
+            "back_duckbill_plate": replace(_shift_z(back_plate, z_back[0]), name=f"arm{k}/back_duckbill_plate"),
+            "front_duckbill_plate": replace(_shift_z(front_plate, z_front[0]), name=f"arm{k}/front_duckbill_plate"),
+            "back_duckbill": _merge(f"arm{k}/back_duckbill", [_shift_z(back_sheet, z_sheet[0]), pin], "duckbill", col),
+            "front_duckbill": replace(_shift_z(front_sheet, z_sheet[0]), name=f"arm{k}/front_duckbill", color=col),
+        }
+        parts += list(arm_parts[k].values())
+
+    # planted plugs, one per spacing and arm, standing where the tips are lowest
+    omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
+    spacings = list(p.operation.spacings)
+    plug = part_from_manifold("plug", cylinder_z(p.plug.diameter / 2.0, 0.0, p.plug.height, tol).rotate(
+        (-90.0, 0.0, 0.0)), profile=None, thickness=0.0, color=PLUG_COLOR, kind="plug")
+    paths = _tip_paths(p, g, spacings, omega)
+    plug_info = {}
+    for S in spacings:
+        info = paths[S]
+        for k in (1, 2):
+            name = f"plug_{S:g}/arm{k}"
+            parts.append(replace(plug, name=name))
+            plug_info[name] = (S, k, info)
+
+    mesh_sun = [math.degrees(mesh_rotation(gt.z_sun, 0.0, gt.z_idler, math.radians(180.0 * (k - 1)))) for k in (1, 2)]
+    mesh_planet = [math.degrees(mesh_rotation(gt.z_idler, math.radians(mesh_sun[k - 1]), gt.z_planet,
+                                              math.radians(180.0 * (k - 1)))) for k in (1, 2)]
+    idler_ratio = 1.0 + gt.z_sun / gt.z_idler
+
+    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
+        ph = np.asarray(phase_deg, dtype=float)
+        n = len(ph)
+        # arm 2 is arm 1 half a turn later: its cam, lever and jaws run 180 deg behind
+        states = {1: arm_state(p, ph), 2: arm_state(p, ph - 180.0)}
+        out = {"sun_gear": fixed((0.0, 0.0, z_gear[0]), 0.0, n),
+               "carrier_plate": Poses(np.tile([0.0, 0.0, z_car[0]], (n, 1)), -ph)}
+        for k in (1, 2):
+            ang = np.radians(-ph + 180.0 * (k - 1))
+            B = gt.Rd * np.column_stack([np.cos(ang), np.sin(ang)])
+            I = a1 * np.column_stack([np.cos(ang), np.sin(ang)])
+            out[f"idler_{k}"] = Poses(np.column_stack([I, np.full(n, z_gear[0])]), mesh_sun[k - 1] - idler_ratio * ph)
+            # the arm turns as the planet does: (1 - z_sun / z_planet) of the carrier's turn
+            arm_turn = -ratio * ph
+            out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z_gear[0])]), mesh_planet[k - 1] + arm_turn)
+            zero = np.zeros(n)
+            st = states[k]
+            out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
+            out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
+            out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
+            cpos = np.column_stack([B[:, 0] + C[0], B[:, 1] + C[1], zero])
+            dpos = np.column_stack([B[:, 0] + D[0], B[:, 1] + D[1], zero])
+            back = -np.degrees(st["theta1"]) + arm_turn
+            front = np.degrees(st["theta2"]) + arm_turn
+            out[f"arm{k}/back_duckbill_plate"] = Poses(cpos, back)
+            out[f"arm{k}/back_duckbill"] = Poses(cpos, back)
+            out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
+            out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
+        z_row = (z_sheet[0] + z_sheet[1]) / 2.0
+        for name, (S, k, info) in plug_info.items():
+            # fixed in the ground, which moves back past the machine at v; arm 2 plants one
+            # spacing further on, half a turn later
+            x = info["plant_x"] + S * (k - 1) - info["v"] * np.radians(ph) / omega
+            out[name] = Poses(np.column_stack([x, np.full(n, info["bottom_y"]), np.full(n, z_row)]), np.zeros(n))
+        return out
+
+    pairs = _pairs(plug_info, 360.0 / gt.z_sun, arm_parts)
+    metrics = _metrics(p, g, paths, state0, omega)
+    pw = p.cam
+    derived = {
+        "front_duckbill_length_mm": g.L5,
+        "theta_o1_deg": math.degrees(g.theta_o1), "theta_o2_deg": math.degrees(g.theta_o2),
+        "closed_tip_mm": list(map(float, Qc)),
+        "closed_tip_gap_mm": float(np.hypot(*(Pc - Qc))),
+        "roller_closed_mm": g.s_closed, "roller_reach_mm": list(g.s_range),
+        "gear_train": {"sun_idler_mm": a1, "idler_planet_mm": a2, "carrier_radius_mm": gt.Rd,
+                       "planet_turn_per_carrier_turn": ratio,
+                       "contact_ratio_sun_idler": contact_ratio(sun, idler),
+                       "contact_ratio_idler_planet": contact_ratio(idler, planet)},
+        "cam": {"law": pw.law, "pitch_base_radius_mm": g.s_closed, "roller_radius_mm": pw.roller_radius,
+                "max_pressure_angle_deg": cam.max_pressure_angle_deg,
+                "pressure_angle_flagged": cam.max_pressure_angle_deg > pw.max_pressure_angle,
+                "min_convex_working_radius_mm": cam.min_convex_working_radius, "undercut": cam.undercut},
+        "designed_joints_not_swept": ["each arm's push rod roller on its cam", "push rod end F on lever CF",
+                                      "pin E in the front plate's slot", "pivots C and D on the arm plate",
+                                      "arm plate on its planet shaft"],
+    }
+    references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
+                  "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
+    extra = {"paths": paths, "cam": cam, "state": state0, "z_sheet": z_sheet}
+    return Assembly("planter", tuple(parts), motion, pairs, derived, metrics, references, tuple(warnings),
+                    360.0, extra)
+
+
+def _area(xy: np.ndarray) -> float:
+    return 0.5 * float(np.sum(xy[:, 0] * np.roll(xy[:, 1], -1) - np.roll(xy[:, 0], -1) * xy[:, 1]))
+
+
+def _tip_paths(p: PlanterParams, g: kin.ArmGeometry, spacings: list[float], omega: float) -> dict:
+    """Absolute P and Q paths of arm 1 over one turn for each spacing, and its planting point."""
+    ph = np.arange(0.0, 360.0, 0.1)
+    st = arm_state(p, ph)
+    out = {}
+    for S in spacings:
+        v = kin.forward_speed(S, omega, p.gear_train.n_arms)
+        t = np.radians(ph) / omega
+        B = kin.carrier_point(p.gear_train.Rd, ph) + np.column_stack([v * t, np.zeros_like(t)])
+        P, Q = B + st["P"], B + st["Q"]
+        low = int(np.argmin(np.minimum(P[:, 1], Q[:, 1])))
+        bottom = float(min(P[:, 1].min(), Q[:, 1].min()))
+        out[S] = {"phase": ph, "P": P, "Q": Q, "v": v, "bottom_y": bottom,
+                  "plant_phase": float(ph[low]), "plant_x": float((P[low, 0] + Q[low, 0]) / 2.0)}
+    return out
+
+
+def _metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict, omega: float) -> dict:
+    op, plug = p.operation, p.plug
+    ph = np.arange(0.0, 360.0, 0.25)
+    h, _, _ = lift(cam_cycle(p), ph)
+    open_ = h >= p.cam.stroke - 1e-9
+    bottom = int(np.argmin(np.abs(ph - 90.0)))
+    P, Q = st["P"], st["Q"]
+    level = float(np.max(np.abs(P[open_, 1] - Q[open_, 1]))) if open_.any() else float("nan")
+    jaw = float(P[bottom, 0] - Q[bottom, 0])
+    rows = []
+    for S, info in paths.items():
+        Pp, Qp = info["P"], info["Q"]
+        lowest = min(Pp[:, 1].min(), Qp[:, 1].min())
+        surface = lowest + op.depth
+        xs = np.concatenate([kin.level_crossings(Pp, surface), kin.level_crossings(Qp, surface)])
+        hole = float(xs.max() - xs.min()) if len(xs) >= 2 else float("nan")
+        loop = kin.loop_height(Qp)
+        height = float(max(Pp[:, 1].max(), Qp[:, 1].max()) - lowest)
+        # goals 2 and 3: while below the plug's top after planting, the back tip stays behind
+        # the plug and the front tip ahead of it
+        after = info["phase"] > info["plant_phase"]
+        top = info["bottom_y"] + plug.height
+        x0, r = info["plant_x"], plug.diameter / 2.0     # the paths are in the ground frame
+        below = after & (Qp[:, 1] < top)
+        back_ok = bool(np.all(Qp[below, 0] <= x0 - r + 1e-9)) if below.any() else True
+        below_p = after & (Pp[:, 1] < top)
+        front_ok = bool(np.all(Pp[below_p, 0] >= x0 + r - 1e-9)) if below_p.any() else True
+        rows.append({
+            "spacing_mm": S,
+            "lambda": kin.speed_ratio(p.gear_train.Rd, S, p.gear_train.n_arms),
+            "forward_speed_mm_s": info["v"],
+            "loop_height_mm": loop,
+            "trajectory_height_mm": height,
+            "hole_size_mm": hole,
+            "tip_level_difference_open_mm": level,
+            "jaw_opening_at_bottom_mm": jaw,
+            "goals": {
+                "1_loop_higher_than_plug": {"met": loop > plug.height, "value_mm": loop, "plug_height_mm": plug.height},
+                "2_back_tip_clear_of_plug": {"met": back_ok},
+                "3_front_tip_clear_of_plug": {"met": front_ok},
+                "4_small_hole": {"met": bool(hole <= 2.0 * plug.diameter), "value_mm": hole,
+                                 "limit_mm": 2.0 * plug.diameter},
+                "5_trajectory_height": {"met": height > op.trajectory_height_min, "value_mm": height,
+                                        "limit_mm": op.trajectory_height_min},
+                "6_duckbills_longer_than_plug": {"met": bool(min(g.L4, g.L5) > plug.height),
+                                                 "value_mm": min(g.L4, g.L5),
+                                                 "note": "the two arms' duckbills: see interference"},
+            },
+        })
+    return {"spacings": rows, "plants_per_min": op.plants_per_min, "carrier_speed_rad_s": omega,
+            "cycle_period_s": 2.0 * math.pi / omega,
+            "rotation_convention": "carrier turns clockwise seen from +z; the paper's eq. 13 writes +sin"}
+
+
+def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSpec, ...]:
+    pairs: list[PairSpec] = []
+    names1 = [q.name for q in arm_parts[1].values()]
+    names2 = [q.name for q in arm_parts[2].values()]
+    for a in names1:
+        for b in names2:
+            pairs.append(PairSpec(a, b))
+    for k, names in ((1, names1), (2, names2)):
+        other = 3 - k
+        for a in names:
+            if not a.endswith("arm_plate"):
+                pairs.append(PairSpec(a, f"arm{k}/planet_gear"))
+            pairs += [PairSpec(a, "carrier_plate"), PairSpec(a, "sun_gear"), PairSpec(a, f"idler_{k}"),
+                      PairSpec(a, f"idler_{other}"), PairSpec(a, f"arm{other}/planet_gear")]
+        pairs += [PairSpec("sun_gear", f"idler_{k}", "mesh", mesh_period),
+                  PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period)]
+    for name, (S, k, info) in plug_info.items():
+        start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
+        window = (start + 1.0, min(start + 170.0, 359.999))
+        for part in ("back_duckbill", "front_duckbill"):
+            pairs.append(PairSpec(name, f"arm{k}/{part}", "clearance", None, window))
+    return tuple(pairs)
