@@ -96,6 +96,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
+    if assembly.mechanism == "planter":
+        planter.finish_metrics(assembly.metrics, results)
     try:
         tmp = folder.begin(target)
     except ParamError as exc:

@@ -30,3 +30,11 @@ def seedmeter_out(tmp_path_factory, seedmeter_toml) -> Path:
 @pytest.fixture(scope="session")
 def seedmeter_report(seedmeter_out) -> dict:
     return json.loads((seedmeter_out / "report.json").read_text())
+
+
+@pytest.fixture(scope="session")
+def planter_out(tmp_path_factory) -> Path:
+    """The planter template generated once (coarse sweep) into a temporary folder."""
+    out = tmp_path_factory.mktemp("gen") / "planter"
+    run(TEMPLATES / "planter.toml", out, step_deg=10.0)
+    return out

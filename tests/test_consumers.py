@@ -52,3 +52,24 @@ def test_admesh_finds_no_defects(seedmeter_out):
         for key in ("Edges fixed", "Facets removed", "Facets added", "Facets reversed", "Backwards edges"):
             line = next(l for l in out.splitlines() if l.strip().startswith(key))
             assert line.split(":")[1].split()[0] == "0", (name, line)
+
+
+@pytest.mark.skipif(shutil.which("openscad") is None, reason="openscad not installed")
+def test_openscad_imports_planter_dxf(planter_out, tmp_path):
+    from geomgen.mechanisms import planter
+    from geomgen.params import load_params
+    from geomgen.profiles.contour import profile_area
+
+    from conftest import TEMPLATES
+    asm = planter.build(load_params(TEMPLATES / "planter.toml"))
+    for name in ("arm1/arm_plate", "arm1/cam", "arm1/push_rod", "arm1/back_duckbill_plate",
+                 "arm1/front_duckbill_plate", "carrier_plate", "idler_1"):
+        dxf = planter_out / "dxf" / f"{name.replace('/', '__')}.dxf"
+        scad = tmp_path / "p.scad"
+        scad.write_text(f'$fn = 720; linear_extrude(1) import("{dxf}");\n')
+        r = subprocess.run(["openscad", "-o", str(tmp_path / "p.stl"), str(scad)], capture_output=True,
+                           text=True, timeout=300)
+        assert r.returncode == 0, r.stderr
+        assert "WARNING" not in r.stderr and "ERROR" not in r.stderr, (name, r.stderr)
+        area = trimesh.load_mesh(tmp_path / "p.stl").volume
+        assert area == pytest.approx(profile_area(asm.part(name).profile), rel=2e-3), name

@@ -77,6 +77,31 @@ def _fmt_value(v: Any) -> str:
     return _fmt(v)
 
 
+def _rows_table(title: str, rows: list[dict], ref: dict | None) -> list[str]:
+    """A table of one row per item (plain values), then each item's goals met or not."""
+    cols = [c for c in rows[0] if not isinstance(rows[0][c], dict)]
+    out = [f"### {title.replace('_', ' ')}", ""]
+    if ref:
+        out += [f"Published: {_fmt_value(ref['published'])} ({ref['source']}).", ""]
+    out += ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    out += ["| " + " | ".join(_fmt_value(r[c]) for c in cols) + " |" for r in rows]
+    out.append("")
+    goals = [r for r in rows if isinstance(r.get("goals"), dict)]
+    if goals:
+        names = list(goals[0]["goals"])
+        out += ["| goal | " + " | ".join(_fmt_value(r[cols[0]]) for r in goals) + " |",
+                "|---|" + "---|" * len(goals)]
+        for n in names:
+            cells = []
+            for r in goals:
+                g = r["goals"][n]
+                val = next((f" ({_fmt(v)} mm)" for k, v in g.items() if k == "value_mm"), "")
+                cells.append(("met" if g["met"] else "**not met**") + val)
+            out.append(f"| {n.replace('_', ' ')} | " + " | ".join(cells) + " |")
+        out.append("")
+    return out
+
+
 def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> None:
     """Write the human report: gear data, mesh, parts, files and plots.
 
@@ -114,11 +139,16 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
     metrics = data.get("metrics", {})
     if metrics:
         out += ["## Metrics", "", "| metric | ours | published |", "|---|---|---|"]
+        tables = {k: v for k, v in metrics.items() if isinstance(v, list) and v and isinstance(v[0], dict)}
         for k, v in metrics.items():
+            if k in tables:
+                continue
             ref = data["references"].get(k)
             pub = f"{_fmt(ref['published'])} ({ref['source']})" if ref else ""
             out.append(f"| {k} | {_fmt_value(v)} | {pub} |")
         out.append("")
+        for k, rows in tables.items():
+            out += _rows_table(k, rows, data["references"].get(k))
     inter = data.get("interference")
     if inter:
         verdict = "**collides**" if inter["collides"] else "clear"

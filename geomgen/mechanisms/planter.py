@@ -234,11 +234,16 @@ def build(p: PlanterParams) -> Assembly:
                          (0.6, 0.3, 0.6), "plate", "front_duckbill_plate")
     front_sheet = _sheet("front_sheet", (0.0, 0.0), rel(Pc, D), dk.thickness, dk.width, tol, (0.6, 0.3, 0.6))
 
+    # the pivot pins C and D stand on the arm plate, through both duckbill plates
+    pivots = [part_from_manifold("pin", cylinder_z(dk.pin_diameter / 2.0, z_arm[0], z_front[1], tol).translate(
+        (x, y, 0.0)), profile=None, thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin") for x, y in (C, D)]
+    arm_body = _merge("arm", [_shift_z(arm_plate, z_arm[0]), *pivots], "arm", (0.5, 0.5, 0.5),
+                      profile=arm_plate.profile, thickness=arm_plate.thickness)
     arm_parts = {}
     for k in (1, 2):
         col = ARM_COLORS[k - 1]
         arm_parts[k] = {
-            "arm_plate": replace(_shift_z(arm_plate, z_arm[0]), name=f"arm{k}/arm_plate", color=col),
+            "arm_plate": replace(arm_body, name=f"arm{k}/arm_plate", color=col),
             "cam": replace(_shift_z(cam_part, z_cam[0]), name=f"arm{k}/cam"),
             "push_rod": replace(_shift_z(rod, z_cam[0]), name=f"arm{k}/push_rod"),
             "back_duckbill_plate": replace(_shift_z(back_plate, z_back[0]), name=f"arm{k}/back_duckbill_plate"),
@@ -428,3 +433,15 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
         for part in ("back_duckbill", "front_duckbill"):
             pairs.append(PairSpec(name, f"arm{k}/{part}", "clearance", None, window))
     return tuple(pairs)
+
+
+def finish_metrics(metrics: dict, results: list) -> dict:
+    """Goal 6 also needs the sweep: the two arms' duckbills never touch each other."""
+    clash = [r for r in results if r.collides and r.a.startswith("arm1/") and r.b.startswith("arm2/")
+             and "duckbill" in r.a and "duckbill" in r.b]
+    for row in metrics["spacings"]:
+        goal = row["goals"]["6_duckbills_longer_than_plug"]
+        goal["arms_duckbills_clear"] = not clash
+        goal["met"] = bool(goal["met"] and not clash)
+        goal["note"] = "and the two arms' duckbills never touch (interference sweep)"
+    return metrics
