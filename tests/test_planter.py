@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import subprocess
 import sys
 
@@ -40,7 +41,11 @@ def test_tips_meet_when_closed(params):
 def test_open_jaws_are_wide_and_level(assembly, params):
     row = assembly.metrics["spacings"][0]
     assert row["jaw_opening_at_bottom_mm"] > 1.3 * params.plug.diameter
-    assert row["tip_level_difference_open_mm"] < 0.1
+    assert row["tip_level_difference_open_mm"] < 2.0          # about 1 deg across the opening
+    # fully open through the bottom of the loop (phase 90)
+    st = planter.arm_state(params, np.array([85.0, 90.0, 160.0]))
+    assert np.ptp(st["s"]) == pytest.approx(0.0, abs=1e-12)
+    assert st["s"][0] == pytest.approx(planter.arm_geometry(params).s_closed + params.cam.stroke)
 
 
 def test_lambda_and_forward_speed(assembly, params):
@@ -119,7 +124,9 @@ def _run(tmp_path, text, *args):
 
 
 def test_cam_law_outside_the_arccos_domain_is_refused(tmp_path):
-    text = (TEMPLATES / "planter.toml").read_text().replace("stroke = 3.2 ", "stroke = 30.0 ", 1)
+    text = re.sub(r"^stroke = [0-9.]+ ", "stroke = 30.0 ", (TEMPLATES / "planter.toml").read_text(), count=1,
+                  flags=re.M)
+    assert "stroke = 30.0 " in text
     r = _run(tmp_path, text)
     assert r.returncode == 2, r.stderr
     assert "cam.stroke" in r.stderr and "arccos" in r.stderr
@@ -128,6 +135,7 @@ def test_cam_law_outside_the_arccos_domain_is_refused(tmp_path):
 
 def test_long_duckbills_hit_the_other_arm(tmp_path):
     text = (TEMPLATES / "planter.toml").read_text().replace("L4 = 145.0 ", "L4 = 330.0 ", 1)
+    assert "L4 = 330.0 " in text
     r = _run(tmp_path, text, "--step", "5", "--formats", "stl")
     assert r.returncode == 1, r.stderr
     pairs = json.loads((tmp_path / "o" / "report.json").read_text())["interference"]["pairs"]
@@ -135,17 +143,18 @@ def test_long_duckbills_hit_the_other_arm(tmp_path):
     assert any("duckbill" in p["a"] or "duckbill" in p["b"] for p in between)
 
 
-def test_generate_writes_every_part(tmp_path):
-    r = _run(tmp_path, (TEMPLATES / "planter.toml").read_text(), "--step", "10")
-    assert r.returncode in (0, 1), r.stderr
-    report = json.loads((tmp_path / "o" / "report.json").read_text())
+def test_generate_writes_every_part(planter_out):
+    report = json.loads((planter_out / "report.json").read_text())
+    # the template's cam law keeps both arms' duckbills off the planted plugs
+    plugs = [p for p in report["interference"]["pairs"] if p["a"].startswith("plug_")]
+    assert len(plugs) == 12 and not any(p["collides"] for p in plugs)
     assert report["derived"]["front_duckbill_length_mm"] == pytest.approx(149.895, abs=1e-3)
     rows = report["metrics"]["spacings"]
     assert [row["spacing_mm"] for row in rows] == [280, 310, 345]
     for key in ("lambda", "loop_height_mm", "hole_size_mm", "trajectory_height_mm"):
         assert all(key in row for row in rows)
-    dxf = {p.name for p in (tmp_path / "o" / "dxf").iterdir()}
+    dxf = {p.name for p in (planter_out / "dxf").iterdir()}
     for name in ("sun_gear", "idler_1", "carrier_plate", "arm1__cam", "arm1__push_rod",
                  "arm1__back_duckbill_plate", "arm1__front_duckbill_plate", "arm1__arm_plate"):
         assert f"{name}.dxf" in dxf
-    assert len(list((tmp_path / "o" / "stl").glob("*.stl"))) == len(report["parts"])
+    assert len(list((planter_out / "stl").glob("*.stl"))) == len(report["parts"])

@@ -54,6 +54,7 @@ class Operation(Table):
     depth: Length = Field(description="planting depth, mm")
     ridge_height: Length = Field(description="ridge height, mm")
     trajectory_height_min: Length = Field(description="design goal: trajectory height above, mm")
+    hole_size_max: Length = Field(80.0, description="design goal: hole at the ridge surface at most, mm")
 
 
 class Plug(Table):
