@@ -4,7 +4,7 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
-DEMO_TEMPLATES := seedmeter planter
+DEMO_TEMPLATES := seedmeter planter pickup
 
 .PHONY: demo test bench clean
 

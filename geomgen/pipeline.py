@@ -10,15 +10,16 @@ from geomgen.export import folder
 from geomgen.export.dxf import KerfError, write_dxf
 import numpy as np
 
-from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_planter_paths,
-                                  plot_seedmeter_paths)
+from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_pickup_path,
+                                  plot_planter_paths, plot_seedmeter_paths)
 from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
 from geomgen.export.usd import write_usd
-from geomgen.mechanisms import planter, seedmeter
+from geomgen.mechanisms import pickup, planter, seedmeter
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
+from geomgen.params.pickup import PickupParams
 from geomgen.params.planter import PlanterParams
 from geomgen.params.seedmeter import SeedMeterParams
 
@@ -41,9 +42,9 @@ def build(params: Params) -> Assembly:
         return seedmeter.build(params)
     if isinstance(params, PlanterParams):
         return planter.build(params)
-    raise ParamError(f"the {params.mechanism} parameters are valid, but generating a "
-                     f"{params.mechanism} is not available in this version; the seed meter and "
-                     f"the planter are", key="mechanism", allowed='"seedmeter", "planter"')
+    if isinstance(params, PickupParams):
+        return pickup.build(params)
+    raise ParamError(f"unknown mechanism {params.mechanism!r}", key="mechanism")
 
 
 def safe_name(part: str) -> str:
@@ -178,6 +179,10 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         plot_cam(assembly, tmp / "cam.png")
         record("cam.png", "plot", "")
         images.append(("Cam law, pressure angle and profile", "cam.png"))
+    if assembly.mechanism == "pickup":
+        plot_pickup_path(assembly, params, tmp / "effector_path.png")
+        record("effector_path.png", "plot", "")
+        images.append(("End-effector path over the cycle (cf. seed 001, Figs. 4 and 9)", "effector_path.png"))
     curve_step = max(5.0, float(phases[1] - phases[0]) if len(phases) > 1 else 5.0)
     curves = clearance_curves(assembly, results, np.arange(0.0, assembly.cycle_deg, curve_step))
     if curves:

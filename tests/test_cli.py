@@ -82,11 +82,14 @@ def test_check_writes_the_report_alone(tmp_path):
         ".geomgen", "clearance.png", "mesh.png", "report.json", "report.md", "tip_path.png"]
 
 
-def test_not_yet_generated_mechanism_is_refused(tmp_path):
+def test_pickup_generates_and_reports_the_tray_push(tmp_path):
     r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(tmp_path / "p"))
-    assert r.returncode == 2
-    assert "pickup" in r.stderr
-    assert not (tmp_path / "p").exists()
+    # on the branch that keeps the transmission angle, the first swing pushes the tips into the tray
+    assert r.returncode == 1, r.stderr
+    report = (tmp_path / "p" / "report.json").read_text()
+    assert '"tips_push_into_tray_mm"' in report
+    assert (tmp_path / "p" / "dxf" / "crank.dxf").is_file()
+    assert (tmp_path / "p" / "effector_path.png").is_file()
 
 
 def test_foreign_folder_is_not_replaced(tmp_path):

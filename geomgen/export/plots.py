@@ -184,3 +184,32 @@ def plot_cam(assembly: Assembly, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=90, metadata=_PNG_META)
     plt.close(fig)
+
+
+def plot_pickup_path(assembly: Assembly, params, path: Path) -> None:
+    """The four-bar at pick-up and upright and the end-effector path over the cycle, to ``path``."""
+    ph = np.linspace(0.0, 360.0, 721)
+    poses = assembly.motion(ph)
+    fig, ax = plt.subplots(figsize=(8, 8))
+    e = poses["finger_cylinder"].translate
+    ax.plot(e[:, 0], e[:, 1], color="tab:red", lw=1.2, label="finger cylinder mount (path)")
+    a = poses["follower"].translate[0]
+    for i, style in ((0, "-"), (int(np.argmin(np.abs(ph - assembly.derived["stages_deg"]["return"][1]))), "--")):
+        c = poses["arm"].translate[i]
+        ang = np.radians(poses["arm"].rotate_z[i])
+        u = np.array([np.sin(ang), -np.cos(ang)])
+        E = c[:2] + params.linkage.l5 * u
+        D = c[:2] + params.linkage.l2 * u
+        ax.plot([0, c[0]], [0, c[1]], "k" + style, lw=1.5)
+        ax.plot([a[0], D[0]], [a[1], D[1]], "b" + style, lw=1.5)
+        ax.plot([c[0], E[0]], [c[1], E[1]], "g" + style, lw=2.0)
+    ax.plot([0, a[0]], [0, a[1]], color="0.4", lw=3, label="frame AB")
+    ax.plot([], [], "k-", label="pick-up"), ax.plot([], [], "k--", label="upright")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.legend(fontsize=8)
+    ax.set_title("pick-up device: crank (black), follower (blue), arm (green)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    plt.close(fig)

@@ -20,6 +20,9 @@ class Linkage(Table):
     theta2: float = Field(ge=-90.0, le=90.0, description="frame AB tilt from the vertical, deg")
     tray_angle: float = Field(gt=0.0, lt=90.0, description="seedling tray inclination, deg")
     beta_min: float = Field(ge=0.0, le=90.0, description="smallest allowed transmission angle, deg")
+    branch: Literal[0, 1, -1] = Field(0, description="assembly branch: 0 the one with the larger transmission angle")
+    tray_offset: float = Field(0.0, ge=-100.0, le=100.0,
+                               description="tray moved toward the effector along its normal, mm")
 
 
 class PublishedAngles(Table):
@@ -45,26 +48,35 @@ class Effector(Table):
     clamp_force: float = Field(gt=0.0, le=10_000.0, description="theoretical clamp force at supply pressure, N")
     supply_pressure: float = Field(gt=0.0, le=2.0, description="supply pressure, MPa")
     drop_stroke: Length = Field(description="cylinder II stroke, mm")
+    plate_width: Length = Field(30.0, description="clamp plate width across the row, mm")
+    body: tuple[float, float, float] = Field((60.0, 40.0, 26.0),
+                                             description="finger cylinder envelope: across the jaws, along the arm, across the row, mm")
     fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")
 
 
 class Block(Table):
-    """Rapeseed substrate block seedling."""
+    """Rapeseed substrate block seedling (and the tray row it stands in)."""
 
     edge: Length = Field(description="cube block edge, mm")
     stem: Length = Field(description="main stem height, mm")
     centring_margin: SmallLength = Field(description="least margin each side, mm")
     mu: float = Field(gt=0.0, le=2.0, description="friction block / thin steel plate")
+    pitch: Length = Field(45.0, description="block pitch along the tray row, mm")
     max_squeeze: SmallLength = Field(description="largest allowed squeeze, mm")
     allowed_clamp_force: float = Field(gt=0.0, le=10_000.0, description="allowed clamp force, N")
     published_min_clamp_force: float = Field(gt=0.0, description="paper's minimum clamp force, N")
+    mass: float = Field(0.045, gt=0.0, le=10.0, description="block mass, kg")
 
 
 class Cycle(Table):
-    """Pneumatic cycle timing."""
+    """Pneumatic cycle timing: close, return swing, lower, open, lift, swing back (the rest)."""
 
     T: float = Field(gt=0.0, le=60.0, description="cycle period, s")
-    return_fraction: float = Field(gt=0.0, lt=1.0, description="return stroke share of the cycle")
+    return_fraction: float = Field(gt=0.0, lt=1.0, description="return stroke (swing to upright) share of the cycle")
+    close_fraction: float = Field(0.05, gt=0.0, lt=1.0, description="gripper closing share")
+    lower_fraction: float = Field(0.15, gt=0.0, lt=1.0, description="cylinder II lowering share")
+    open_fraction: float = Field(0.05, gt=0.0, lt=1.0, description="gripper opening (drop) share")
+    lift_fraction: float = Field(0.15, gt=0.0, lt=1.0, description="cylinder II lifting share")
 
 
 class PickupParams(Table):

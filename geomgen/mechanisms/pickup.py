@@ -1,0 +1,291 @@
+"""Reciprocating clamp pick-up device (seed 001): four-bar, end effector, tray; one cycle.
+
+Machine frame: x forward, y up, z across the tray row.  The four-bar and its conventions
+are in ``geomgen.kinematics.fourbar``; the published frame tilt leans the frame AB away
+from the tray (theta2 toward -x) and the arm swings toward the tray (+x) at pick-up,
+perpendicular to the tray.  The end effector hangs from E along the arm: cylinder II's
+envelope, then (lowered by its stroke) the finger cylinder and the two clamp plates with
+their pads; the gripped block rides between the plates from closing to release.
+
+The cycle (phase 0..360 deg over T): close the gripper at pick-up, swing to upright (the
+return stroke), lower, open to drop the block, lift, swing back.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import shapely
+
+from geomgen.kinematics.cam import law
+from geomgen.kinematics.fourbar import FourBar, closure_residual, grashof, published_residuals, \
+    solve_pose, transmission_angle, working_range
+from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.params.errors import GeometryError
+from geomgen.params.pickup import PickupParams
+from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
+from geomgen.profiles.contour import Circle, PlateProfile
+from geomgen.profiles.shapes import polygon_contours
+
+import manifold3d as m3d
+
+LINK_COLOR = (0.2, 0.45, 0.8)
+FRAME_COLOR = (0.5, 0.5, 0.55)
+TRAY_COLOR = (0.8, 0.75, 0.5)
+BLOCK_COLOR = (0.45, 0.3, 0.15)
+EFFECTOR_COLOR = (0.3, 0.3, 0.3)
+PLATE_COLOR = (0.75, 0.2, 0.2)
+
+
+def four_bar(p: PickupParams) -> FourBar:
+    """The template's four-bar (frame leaning away from the tray)."""
+    lk = p.linkage
+    return FourBar(lk.l1, lk.l2, lk.l3, lk.l4, lk.l5, -math.radians(lk.theta2))
+
+
+def segments(p: PickupParams) -> list[tuple[str, float, float]]:
+    """(name, start, end) of each stage of the cycle, deg of phase."""
+    c = p.cycle
+    names = [("close", c.close_fraction), ("return", c.return_fraction), ("lower", c.lower_fraction),
+             ("open", c.open_fraction), ("lift", c.lift_fraction)]
+    rest = 1.0 - sum(f for _, f in names)
+    if rest <= 0.02:
+        raise GeometryError("the cycle's stages leave no time to swing back", key="cycle.return_fraction",
+                            allowed="close + return + lower + open + lift fractions < 0.98")
+    out, t = [], 0.0
+    for name, f in names + [("swing_back", rest)]:
+        out.append((name, 360.0 * t, 360.0 * (t + f)))
+        t += f
+    return out
+
+
+def _progress(phase: np.ndarray, start: float, end: float) -> np.ndarray:
+    """Cycloidal 0..1 progress of a stage at each phase (0 before, 1 after)."""
+    return law("cycloidal", (phase - start) / (end - start))[0]
+
+
+def stage_values(p: PickupParams, phase_deg: np.ndarray) -> dict[str, np.ndarray]:
+    """Arm angle psi (rad), cylinder II extension (mm), plate gap (mm) and whether the block is held."""
+    ph = np.asarray(phase_deg, dtype=float) % 360.0
+    seg = {n: (a, b) for n, a, b in segments(p)}
+    psi_pick = math.radians(p.linkage.tray_angle)
+    swing = _progress(ph, *seg["return"]) - _progress(ph, *seg["swing_back"])
+    psi = psi_pick * (1.0 - swing)
+    ext = p.effector.drop_stroke * (_progress(ph, *seg["lower"]) - _progress(ph, *seg["lift"]))
+    g_open = p.effector.open_gap[1]
+    g_grip = p.block.edge + 2.0 * p.effector.pad
+    closing = _progress(ph, *seg["close"]) - _progress(ph, *seg["open"])
+    gap = g_open - (g_open - g_grip) * closing
+    held = (ph >= seg["close"][1]) & (ph < seg["open"][0])
+    return {"psi": psi, "ext": ext, "gap": gap, "held": held}
+
+
+def _box(lo: tuple[float, float, float], hi: tuple[float, float, float]) -> m3d.Manifold:
+    size = tuple(h - l for l, h in zip(lo, hi))
+    return m3d.Manifold.cube(size).translate(lo)
+
+
+def _solid(name: str, m: m3d.Manifold, color, kind: str) -> Part:
+    return part_from_manifold(name, m, profile=None, thickness=0.0, color=color, kind=kind)
+
+
+def _link(name: str, length: float, width: float, bores: list[tuple[float, float]], bore_d: float,
+          thickness: float, z0: float, tol: float, color) -> Part:
+    """A link plate along local -y (arm) or +x, with round ends and pin bores."""
+    end = bores[-1]
+    poly = shapely.LineString([bores[0], end]).buffer(width / 2.0, quad_segs=16)
+    outer, _ = polygon_contours(poly)
+    prof = PlateProfile(outer, circles=tuple(Circle(x, y, bore_d / 2.0) for x, y in bores), label=name)
+    part = extrude_plate(name, prof, thickness, tol=tol, color=color, kind="link")
+    v = part.vertices.copy()
+    v[:, 2] += z0
+    return replace(part, vertices=v)
+
+
+def build(p: PickupParams) -> Assembly:
+    """Build the pick-up device over one cycle.
+
+    Raises:
+        GeometryError: the four-bar cannot reach both poses, or the stages do not fit the cycle.
+    """
+    fb = four_bar(p)
+    lk, ef, bl, tol = p.linkage, p.effector, p.block, p.output.tolerance
+    psi_pick = math.radians(lk.tray_angle)
+    try:
+        branch, working = working_range(fb, psi_pick, 0.0)
+    except ValueError as exc:
+        raise GeometryError(str(exc), key="linkage.l1",
+                            allowed="link lengths that close ABCD at both poses") from None
+    if lk.branch and lk.branch != branch:
+        forced = solve_pose(fb, working["psi"], lk.branch)
+        jumps = None if forced is None else np.abs(np.angle(np.exp(1j * np.diff(forced["phi"]))))
+        if forced is None or np.any(jumps >= math.radians(5.0)):
+            raise GeometryError("the requested branch does not hold both poses with continuous crank motion",
+                                key="linkage.branch", allowed=f"0 or {branch}")
+        branch, working = lk.branch, forced
+    segs = segments(p)
+    bore = 8.0 + ef.fit_clearance
+    t = 6.0
+    z_frame, z_link, z_arm = -13.0, -6.5, 0.5
+    zc = z_arm + t / 2.0                           # the effector's and the tray row's mid plane
+
+    parts: list[Part] = []
+    A = tuple(fb.A)
+    frame = _link("frame_plate", lk.l4, 30.0, [(0.0, 0.0), A], bore, t, z_frame, tol, FRAME_COLOR)
+    crank = _link("crank", lk.l1, 20.0, [(0.0, 0.0), (lk.l1, 0.0)], bore, t, z_link, tol, LINK_COLOR)
+    follower = _link("follower", lk.l3, 20.0, [(0.0, 0.0), (lk.l3, 0.0)], bore, t, z_link, tol, LINK_COLOR)
+    arm = _link("arm", lk.l5, 24.0, [(0.0, 0.0), (0.0, -lk.l2), (0.0, -lk.l5)], bore, t, z_arm, tol, LINK_COLOR)
+    parts += [frame, crank, follower, arm]
+
+    # end effector, local frame at E with the arm along -y
+    g_open = ef.open_gap[1]
+    w = ef.plate_width
+    cyl2 = _solid("cylinder_II", _box((-15.0, -60.0, zc - 15.0), (15.0, 0.0, zc + 15.0)), EFFECTOR_COLOR, "envelope")
+    bx, by, bz = ef.body
+    finger = _solid("finger_cylinder", _box((-bx / 2, -60.0 - by, zc - bz / 2), (bx / 2, -60.0, zc + bz / 2)),
+                    EFFECTOR_COLOR, "envelope")
+    y_top, y_tip = -60.0 - by, -60.0 - by - ef.plate_length
+    plates = {}
+    for side, sgn in (("left", -1.0), ("right", 1.0)):
+        # local x = 0 at the plate's inner face; placed at +-gap/2 by the motion
+        lo = (0.0 if sgn > 0 else -ef.plate_thickness, y_tip, zc - w / 2)
+        hi = (ef.plate_thickness if sgn > 0 else 0.0, y_top, zc + w / 2)
+        plates[f"clamp_plate_{side}"] = _solid(f"clamp_plate_{side}", _box(lo, hi), PLATE_COLOR, "plate")
+        # the soft pad on the plate's inner face, over the block's height and a little more
+        lo = (-ef.pad if sgn > 0 else 0.0, y_tip, zc - w / 2)
+        hi = (0.0 if sgn > 0 else ef.pad, y_tip + bl.edge + 5.0, zc + w / 2)
+        plates[f"pad_{side}"] = _solid(f"pad_{side}", _box(lo, hi), (0.1, 0.1, 0.1), "pad")
+    parts += [cyl2, finger, *plates.values()]
+    e = bl.edge
+    block_m = _box((-e / 2, y_tip, zc - e / 2), (e / 2, y_tip + e, zc + e / 2)) + \
+        m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate((0.0, y_tip + e + bl.stem, zc))
+    block = _solid("gripped_block", block_m, BLOCK_COLOR, "block")
+    parts.append(block)
+
+    # the tray at pick-up: surface 0.5 mm beyond the block's far face, the row along z
+    y_s = y_tip - 0.5 + lk.tray_offset
+    tray = _solid("tray", _box((-150.0, y_s - 3.0, zc - 200.0), (150.0, y_s, zc + 200.0)), TRAY_COLOR, "tray")
+    parts.append(tray)
+    neighbours = []
+    for k in (-2, -1, 1, 2):
+        zz = zc + k * bl.pitch
+        m = _box((-e / 2, y_s, zz - e / 2), (e / 2, y_s + e, zz + e / 2)) + \
+            m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate((0.0, y_s + e + bl.stem, zz))
+        neighbours.append(_solid(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", m, BLOCK_COLOR, "block"))
+    parts += neighbours
+    baffles = [_solid(f"baffle_{side}", _box((-30.0, y_s, zc + sgn * bl.pitch / 2 - 1.0),
+                                             (30.0, y_s + 30.0, zc + sgn * bl.pitch / 2 + 1.0)), FRAME_COLOR, "baffle")
+               for side, sgn in (("left", -1.0), ("right", 1.0))]
+    parts += baffles
+
+    pose_pick = solve_pose(fb, np.array([psi_pick]), branch)
+    E_pick = pose_pick["E"][0]
+
+    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
+        ph = np.asarray(phase_deg, dtype=float)
+        n = len(ph)
+        st = stage_values(p, ph)
+        pose = solve_pose(fb, st["psi"], branch)
+        if pose is None:
+            raise ValueError("four-bar out of reach within the cycle")
+        zero = np.zeros(n)
+        u = fb.arm_dir(st["psi"])
+        psi_deg = np.degrees(st["psi"])
+        out = {"frame_plate": fixed((0.0, 0.0, 0.0), 0.0, n),
+               "crank": Poses(np.zeros((n, 3)), np.degrees(pose["phi"])),
+               "follower": Poses(np.tile([A[0], A[1], 0.0], (n, 1)),
+                                 np.degrees(np.arctan2(pose["D"][:, 1] - A[1], pose["D"][:, 0] - A[0]))),
+               "arm": Poses(np.column_stack([pose["C"], zero]), psi_deg),
+               "cylinder_II": Poses(np.column_stack([pose["E"], zero]), psi_deg)}
+        eff = pose["E"] + u * st["ext"][:, None]
+        out["finger_cylinder"] = Poses(np.column_stack([eff, zero]), psi_deg)
+        side_dir = np.column_stack([np.cos(st["psi"]), np.sin(st["psi"])])     # local +x
+        for side, sgn in (("left", -1.0), ("right", 1.0)):
+            off = eff + side_dir * (sgn * st["gap"] / 2.0)[:, None]
+            out[f"clamp_plate_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
+            out[f"pad_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
+        held = st["held"]
+        b_pos = np.where(held[:, None], eff, E_pick[None, :])
+        b_rot = np.where(held, psi_deg, math.degrees(psi_pick))
+        out["gripped_block"] = Poses(np.column_stack([b_pos, zero]), b_rot)
+        for q in [tray, *neighbours, *baffles]:
+            out[q.name] = fixed((E_pick[0], E_pick[1], 0.0), math.degrees(psi_pick), n)
+        return out
+
+    seg = {nme: (a, b) for nme, a, b in segs}
+    held_window = (seg["close"][1], seg["open"][0])
+    movers = ["clamp_plate_left", "clamp_plate_right", "pad_left", "pad_right", "finger_cylinder", "arm", "cylinder_II"]
+    fixed_parts = ["tray", *[q.name for q in neighbours], *[q.name for q in baffles]]
+    pairs = [PairSpec(a, b) for a in movers for b in fixed_parts]
+    pairs += [PairSpec("gripped_block", b, "clearance", None, held_window) for b in fixed_parts if b != "tray"]
+    pairs += [PairSpec("gripped_block", "tray", "clearance", None, (held_window[0] + 1.0, held_window[1]))]
+    # at pick-up, before closing, the open pads must clear the block standing between them
+    pairs += [PairSpec(f"pad_{side}", "gripped_block", "clearance", None, (0.0, 0.0)) for side in ("left", "right")]
+    pairs += [PairSpec("arm", "frame_plate"), PairSpec("finger_cylinder", "frame_plate"),
+              PairSpec("clamp_plate_left", "frame_plate"), PairSpec("clamp_plate_right", "frame_plate")]
+
+    metrics, refs = _metrics(p, fb, branch, working)
+    derived = {"branch": branch, "frame_tilt_deg": -lk.theta2,
+               "stages_deg": {nme: [a, b] for nme, a, b in segs},
+               "A_mm": list(map(float, A)), "E_pick_mm": list(map(float, E_pick)),
+               "designed_contacts_not_swept": ["pads and plates on the gripped block (the grip)",
+                                               "pins at A, B, C, D"]}
+    return Assembly("pickup", tuple(parts), motion, tuple(pairs), derived, metrics, refs, (), 360.0, {})
+
+
+def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:
+    ef, bl, cy, pub = p.effector, p.block, p.cycle, p.published
+    E = working["E"]
+    phi = np.unwrap(working["phi"])
+    mu = transmission_angle(fb, working)
+    r0, r1 = published_residuals(fb, *map(math.radians, (pub.phi0, pub.phi1, pub.psi0, pub.psi1)))
+    margin = (ef.open_gap[1] - 2 * ef.pad - bl.edge) / 2.0
+    squeeze = bl.edge + 2 * ef.pad - ef.closed_gap[1]
+    # eq. 14: the block's largest acceleration during the return stroke, block centre N
+    n = 2001
+    seg = {nme: (a, b) for nme, a, b in segments(p)}
+    ph = np.linspace(seg["return"][0], seg["return"][1], n)
+    st = stage_values(p, ph)
+    pose = solve_pose(fb, st["psi"], branch)
+    u = fb.arm_dir(st["psi"])
+    y_n = 60.0 + ef.body[1] + ef.plate_length - bl.edge / 2.0
+    N = (pose["E"] + u * y_n) / 1000.0                          # m
+    dt = cy.T * (ph[1] - ph[0]) / 360.0
+    acc = np.gradient(np.gradient(N, dt, axis=0), dt, axis=0)
+    g = 9.81
+    G = bl.mass * g
+    th1 = st["psi"]
+    Fi = bl.mass * np.abs(acc)
+    need = np.hypot(Fi[:, 0] / 2 - G * np.sin(th1), Fi[:, 1] / 2 - G * np.cos(th1)) / bl.mu
+    # how far the plate tips first move into the tray as the arm leaves it
+    tips = working["E"] + (60.0 + ef.body[1] + ef.plate_length) * fb.arm_dir(working["psi"])
+    push_in = float(np.max((tips - tips[0]) @ fb.arm_dir(working["psi"][:1])[0]))
+    metrics = {
+        "branch": branch,
+        "tips_push_into_tray_mm": push_in,
+        "dx_E_mm": float(E[0, 0] - E[-1, 0]),
+        "dy_E_mm": float(E[-1, 1] - E[0, 1]),
+        "crank_swing_deg": float(abs(np.degrees(phi[-1] - phi[0]))),
+        "min_transmission_angle_deg": float(mu.min()),
+        "transmission_angle_ok": bool(mu.min() >= p.linkage.beta_min),
+        "grashof": grashof(fb),
+        "loop_closure_residual_mm": float(closure_residual(fb, working).max()),
+        "published_angles_residual_mm": {"pick_up": r0, "upright": r1},
+        "centring_margin_each_side_mm": margin,
+        "centring_margin_ok": bool(margin >= bl.centring_margin),
+        "block_squeeze_mm": squeeze,
+        "squeeze_ok": bool(squeeze <= bl.max_squeeze),
+        "max_block_acceleration_m_s2": [float(np.abs(acc[:, 0]).max()), float(np.abs(acc[:, 1]).max())],
+        "min_clamp_force_N": float(need.max()),
+        "finger_cylinder_force_N": ef.clamp_force,
+        "clamp_force_ok": bool(ef.clamp_force >= need.max() and ef.clamp_force <= bl.allowed_clamp_force),
+        "cycle_period_s": cy.T,
+    }
+    refs = {"dx_E_mm": {"published": pub.dx_E, "source": "seed 001, Tab. 2 (does not close the loop; SPEC.md)"},
+            "dy_E_mm": {"published": pub.dy_E, "source": "seed 001, Tab. 2"},
+            "crank_swing_deg": {"published": pub.phi0 - pub.phi1, "source": "seed 001: phi0 - phi1"},
+            "min_clamp_force_N": {"published": bl.published_min_clamp_force, "source": "seed 001, eq. 14"},
+            "centring_margin_each_side_mm": {"published": bl.centring_margin, "source": "seed 001, section 3.3 (least)"}}
+    return metrics, refs
