@@ -26,7 +26,7 @@ from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
-from geomgen.profiles.contour import Circle, PlateProfile
+from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.shapes import polygon_contours
 
 import manifold3d as m3d
@@ -148,11 +148,23 @@ def build(p: PickupParams) -> Assembly:
                     EFFECTOR_COLOR, "envelope")
     y_top, y_tip = -60.0 - by, -60.0 - by - ef.plate_length
     plates = {}
+    # a clamp plate is cut flat: its profile lies in (u, v) = (along the arm from the tip, across
+    # the row), with two bores where it bolts to the finger's jaw, and it is stood up on edge
+    hole_r = (4.0 + ef.fit_clearance) / 2.0
+    rect = Contour(np.array([[0.0, -w / 2], [ef.plate_length, -w / 2], [ef.plate_length, w / 2], [0.0, w / 2]]),
+                   np.zeros(4))
+    plate_prof = PlateProfile(rect, circles=(Circle(ef.plate_length - 8.0, -w / 4, hole_r),
+                                             Circle(ef.plate_length - 8.0, w / 4, hole_r)), label="clamp_plate")
+    flat = extrude_plate("clamp_plate", plate_prof, ef.plate_thickness, tol=tol, color=PLATE_COLOR, kind="plate")
     for side, sgn in (("left", -1.0), ("right", 1.0)):
         # local x = 0 at the plate's inner face; placed at +-gap/2 by the motion
-        lo = (0.0 if sgn > 0 else -ef.plate_thickness, y_tip, zc - w / 2)
-        hi = (ef.plate_thickness if sgn > 0 else 0.0, y_top, zc + w / 2)
-        plates[f"clamp_plate_{side}"] = _solid(f"clamp_plate_{side}", _box(lo, hi), PLATE_COLOR, "plate")
+        v = flat.vertices
+        x = v[:, 2] if sgn > 0 else -v[:, 2]
+        stood = np.column_stack([x, y_tip + v[:, 0], zc + v[:, 1]])
+        faces = flat.faces if sgn > 0 else flat.faces[:, ::-1]
+        plates[f"clamp_plate_{side}"] = replace(flat, name=f"clamp_plate_{side}",
+                                                vertices=np.ascontiguousarray(stood),
+                                                faces=np.ascontiguousarray(faces))
         # the soft pad on the plate's inner face, over the block's height and a little more
         lo = (-ef.pad if sgn > 0 else 0.0, y_tip, zc - w / 2)
         hi = (0.0 if sgn > 0 else ef.pad, y_tip + bl.edge + 5.0, zc + w / 2)
