@@ -131,6 +131,22 @@ def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) 
     return {"phases_deg": frames, "period_s": period, "colliding": colliding, "markers": markers}
 
 
+def _plots(assembly: Assembly, params: Params, tol: float) -> list[tuple[str, str, Callable[[Path], None]]]:
+    """(file name, title, draw) of the mechanism's own plots; draw(path) writes one PNG."""
+    a, p = assembly, params
+    if a.mechanism == "seedmeter":
+        return [("mesh.png", "Sun gear meshing planet 2",
+                 lambda path: plot_gear_mesh(a, "left/sun_gear", "left/planet_gear_2", path, tol=tol)),
+                ("tip_path.png", "Needle-tip path and hopper (cf. seed 002, Fig. 11b)",
+                 lambda path: plot_seedmeter_paths(a, p, path))]
+    if a.mechanism == "planter":
+        return [("tip_paths.png", "Duckbill tip paths P and Q at each spacing (cf. seed 000, Fig. 10)",
+                 lambda path: plot_planter_paths(a, p, path)),
+                ("cam.png", "Cam law, pressure angle and profile", lambda path: plot_cam(a, path))]
+    return [("effector_path.png", "End-effector path over the cycle (cf. seed 001, Figs. 4 and 9)",
+             lambda path: plot_pickup_path(a, p, path))]
+
+
 def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...],
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray) -> dict:
     tol = params.output.tolerance
@@ -165,24 +181,10 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         record(rel, "usd", "")
     images = []
     progress("plots")
-    if assembly.mechanism == "seedmeter":
-        plot_gear_mesh(assembly, "left/sun_gear", "left/planet_gear_2", tmp / "mesh.png", tol=tol)
-        record("mesh.png", "plot", "")
-        images.append(("Sun gear meshing planet 2", "mesh.png"))
-        plot_seedmeter_paths(assembly, params, tmp / "tip_path.png")
-        record("tip_path.png", "plot", "")
-        images.append(("Needle-tip path and hopper (cf. seed 002, Fig. 11b)", "tip_path.png"))
-    if assembly.mechanism == "planter":
-        plot_planter_paths(assembly, params, tmp / "tip_paths.png")
-        record("tip_paths.png", "plot", "")
-        images.append(("Duckbill tip paths P and Q at each spacing (cf. seed 000, Fig. 10)", "tip_paths.png"))
-        plot_cam(assembly, tmp / "cam.png")
-        record("cam.png", "plot", "")
-        images.append(("Cam law, pressure angle and profile", "cam.png"))
-    if assembly.mechanism == "pickup":
-        plot_pickup_path(assembly, params, tmp / "effector_path.png")
-        record("effector_path.png", "plot", "")
-        images.append(("End-effector path over the cycle (cf. seed 001, Figs. 4 and 9)", "effector_path.png"))
+    for name, title, draw in _plots(assembly, params, tol):
+        draw(tmp / name)
+        record(name, "plot", "")
+        images.append((title, name))
     curve_step = max(5.0, float(phases[1] - phases[0]) if len(phases) > 1 else 5.0)
     curves = clearance_curves(assembly, results, np.arange(0.0, assembly.cycle_deg, curve_step))
     if curves:

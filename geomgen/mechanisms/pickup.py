@@ -281,6 +281,7 @@ def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[
         "dy_E_mm": float(E[-1, 1] - E[0, 1]),
         "crank_swing_deg": float(abs(np.degrees(phi[-1] - phi[0]))),
         "min_transmission_angle_deg": float(mu.min()),
+        "transmission_angle_range_deg": [float(mu.min()), float(mu.max())],
         "transmission_angle_ok": bool(mu.min() >= p.linkage.beta_min),
         "grashof": grashof(fb),
         "loop_closure_residual_mm": float(closure_residual(fb, working).max()),
