@@ -88,6 +88,8 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--step", type=_step, metavar="DEG", default=None,
                        help="phase step of the interference sweep, deg (default: output.sweep_step)")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress on the terminal")
+        p.add_argument("--force", action="store_true",
+                       help="write into a non-empty folder geomgen did not write (its files are kept)")
 
     g = sub.add_parser("generate", help="write every part, the USD stage and the report",
                        description="Write STL and DXF parts, the USD stage, report.json and report.md.")
@@ -126,7 +128,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         result = run(args.params, args.out,
                      formats=getattr(args, "formats", ("stl", "dxf", "usd")),
-                     report_only=args.command == "check", step_deg=args.step, progress=progress)
+                     report_only=args.command == "check", step_deg=args.step, force=args.force,
+                     progress=progress)
     except ParamError as exc:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)

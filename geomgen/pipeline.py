@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -70,7 +71,7 @@ class Result:
 
 
 def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, ...] = FORMATS,
-        report_only: bool = False, step_deg: float | None = None,
+        report_only: bool = False, step_deg: float | None = None, force: bool = False,
         progress: Progress = _quiet) -> Result:
     """Generate every output of a parameter file into ``out_dir``.
 
@@ -80,6 +81,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         formats: which of ``stl``, ``dxf``, ``usd`` to write.
         report_only: write only report.json and report.md (``geomgen check``).
         step_deg: phase step of the interference sweep; default the file's ``output.sweep_step``.
+        force: write into a non-empty folder geomgen did not write, beside its files.
         progress: called with a stage name as the run goes.
 
     Raises:
@@ -93,21 +95,26 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     except ParamError as exc:
         raise exc.with_file(name) from None
     target = Path(out_dir) if out_dir is not None else Path("out") / Path(params_path).stem
+    try:
+        folder.check_target(target, force=force)
+    except ParamError as exc:
+        raise exc.with_file(name) from None
     step = float(step_deg if step_deg is not None else params.output.sweep_step)
+    _check_effort(assembly, step, name)
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
     if assembly.mechanism == "planter":
         planter.finish_metrics(assembly.metrics, results)
     try:
-        tmp = folder.begin(target)
+        tmp = folder.begin(target, force=force)
     except ParamError as exc:
         raise exc.with_file(name) from None
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                             source=Path(params_path).name, progress=progress,
                             results=results, phases=phases)
-        folder.commit(tmp, target)
+        folder.commit(tmp, target, [f["path"] for f in report["files"]] + ["report.json"])
     except ParamError as exc:
         folder.abort(tmp)
         raise exc.with_file(name) from None
@@ -115,6 +122,22 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         folder.abort(tmp)
         raise
     return Result(target, report)
+
+
+MAX_SWEEP_CHECKS = 3_000_000
+"""Pairs times phases above which a sweep is refused up front (hours of work)."""
+
+
+def _check_effort(assembly: Assembly, step: float, name: str) -> None:
+    """Refuse a sweep so fine that it would run for hours, with the estimate."""
+    phases = int(math.ceil(assembly.cycle_deg / step))
+    checks = phases * max(len(assembly.pairs), 1)
+    if checks > MAX_SWEEP_CHECKS:
+        raise ParamError(
+            f"a {step:g} deg sweep checks {len(assembly.pairs)} pairs at {phases} phases "
+            f"({checks:,} pair-phases, about {checks * 2e-4 / 3600:.1f} h or more); refused",
+            key="output.sweep_step", allowed=f">= {assembly.cycle_deg * len(assembly.pairs) / MAX_SWEEP_CHECKS:.3g} deg",
+            file=name)
 
 
 def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) -> dict:

@@ -103,14 +103,15 @@ def test_foreign_folder_is_not_replaced(tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
 
 
-def test_rerun_replaces_own_folder(tmp_path):
+def test_rerun_replaces_own_files_and_keeps_the_users(tmp_path):
     out = tmp_path / "o"
     assert geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--out", str(out), "-q").returncode == 1
-    (out / "stale.stl").write_text("x")
+    (out / "stale.stl").write_text("x")                      # not geomgen's: kept
     r = geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--out", str(out), "--formats", "usd", "-q")
     assert r.returncode == 1
     assert r.stdout == ""
-    assert not (out / "stale.stl").exists() and not (out / "stl").exists()
+    assert (out / "stale.stl").read_text() == "x"
+    assert not (out / "stl").exists()                        # geomgen's own STL of the first run: gone
     assert [p.name for p in tmp_path.iterdir()] == ["o"]
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
 # Every table rejects unknown keys (typos) and non-finite numbers.
 STRICT = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
@@ -14,6 +14,14 @@ class Table(BaseModel):
     """Base of every table in a parameter file."""
 
     model_config = STRICT
+
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_booleans_for_numbers(cls, value, info: ValidationInfo):
+        """true/false is not a number (pydantic would read it as 1 or 0)."""
+        if isinstance(value, bool) and cls.model_fields[info.field_name].annotation is not bool:
+            raise ValueError("true/false given where a number is needed")
+        return value
 
 
 Length = Annotated[float, Field(gt=0.0, le=10_000.0)]
