@@ -20,6 +20,18 @@ def seedmeter_toml() -> Path:
 
 
 @pytest.fixture(scope="session")
+def seedmeter_params():
+    from geomgen.params import load_params
+    return load_params(TEMPLATES / "seedmeter.toml")
+
+
+@pytest.fixture(scope="session")
+def seedmeter_assembly(seedmeter_params):
+    from geomgen.mechanisms import seedmeter
+    return seedmeter.build(seedmeter_params)
+
+
+@pytest.fixture(scope="session")
 def seedmeter_out(tmp_path_factory, seedmeter_toml) -> Path:
     """The seed-meter template generated once into a temporary folder."""
     out = tmp_path_factory.mktemp("gen") / "seedmeter"

@@ -7,21 +7,18 @@ import math
 import pytest
 import trimesh
 
-from geomgen.mechanisms import seedmeter
-from geomgen.params import load_params
 from geomgen.profiles.contour import profile_area
 
-from conftest import TEMPLATES
 
 
 @pytest.fixture(scope="module")
-def params():
-    return load_params(TEMPLATES / "seedmeter.toml")
+def params(seedmeter_params):
+    return seedmeter_params
 
 
 @pytest.fixture(scope="module")
-def assembly(params):
-    return seedmeter.build(params)
+def assembly(seedmeter_assembly):
+    return seedmeter_assembly
 
 
 def test_part_names_are_unique(assembly):

@@ -8,20 +8,17 @@ import numpy as np
 import pytest
 
 from geomgen.kinematics import seedmeter as kin
-from geomgen.mechanisms import seedmeter
-from geomgen.params import load_params
 
-from conftest import TEMPLATES
 
 
 @pytest.fixture(scope="module")
-def params():
-    return load_params(TEMPLATES / "seedmeter.toml")
+def params(seedmeter_params):
+    return seedmeter_params
 
 
 @pytest.fixture(scope="module")
-def assembly(params):
-    return seedmeter.build(params)
+def assembly(seedmeter_assembly):
+    return seedmeter_assembly
 
 
 def test_needles_point_straight_down_at_top_and_bottom():

@@ -49,8 +49,8 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
         "warnings": list(assembly.warnings),
         "parts": [{"name": p.name, "kind": p.kind, "volume_mm3": p.volume,
                    "triangles": int(len(p.faces)),
-                   "placement": {"translate_mm": list(assembly.placements[p.name].translate),
-                                 "rotate_z_deg": assembly.placements[p.name].rotate_z}}
+                   "placement_at_phase_0": {"translate_mm": list(placements[p.name].translate),
+                                            "rotate_z_deg": placements[p.name].rotate_z}}
                   for p in assembly.parts],
         "files": files,
     }

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+import manifold3d as m3d
 import numpy as np
 import shapely
 
@@ -28,8 +29,6 @@ from geomgen.params.pickup import PickupParams
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.shapes import polygon_contours
-
-import manifold3d as m3d
 
 LINK_COLOR = (0.2, 0.45, 0.8)
 FRAME_COLOR = (0.5, 0.5, 0.55)
@@ -140,13 +139,12 @@ def build(p: PickupParams) -> Assembly:
     parts += [frame, crank, follower, arm]
 
     # end effector, local frame at E with the arm along -y
-    g_open = ef.open_gap[1]
     w = ef.plate_width
     cyl2 = _solid("cylinder_II", _box((-15.0, -60.0, zc - 15.0), (15.0, 0.0, zc + 15.0)), EFFECTOR_COLOR, "envelope")
     bx, by, bz = ef.body
     finger = _solid("finger_cylinder", _box((-bx / 2, -60.0 - by, zc - bz / 2), (bx / 2, -60.0, zc + bz / 2)),
                     EFFECTOR_COLOR, "envelope")
-    y_top, y_tip = -60.0 - by, -60.0 - by - ef.plate_length
+    y_tip = -60.0 - by - ef.plate_length
     plates = {}
     # a clamp plate is cut flat: its profile lies in (u, v) = (along the arm from the tip, across
     # the row), with two bores where it bolts to the finger's jaw, and it is stood up on edge

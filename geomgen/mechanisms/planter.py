@@ -190,7 +190,6 @@ def build(p: PlanterParams) -> Assembly:
     parts += [replace(gear_parts["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)]
 
     # carrier: a bar through A and both B, bores for the shafts
-    reach = gt.Rd + radii(planet).ra
     car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(planet).ra + 6.0)
     car_holes = [Circle(x, 0.0, pin_r + 2.0) for x in (-gt.Rd, -a1, 0.0, a1, gt.Rd)]
     parts.append(_plate("carrier_plate", car_poly, car_holes, z_car[1] - z_car[0], tol, CARRIER_COLOR,
