@@ -169,3 +169,36 @@ def test_any_valid_gear_is_a_closed_manifold(z, m, x, tol):
     import trimesh
     mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
     assert mesh.is_watertight and mesh.volume > 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(l1=st.floats(5, 400), l2=st.floats(5, 400), l3=st.floats(5, 400), l4=st.floats(5, 400),
+       tilt=st.floats(-60, 60), tray=st.floats(1, 60))
+def test_any_four_bar_either_closes_or_is_refused(l1, l2, l3, l4, tilt, tray):
+    import math
+    from geomgen.kinematics.fourbar import FourBar, closure_residual, working_range
+    fb = FourBar(l1, l2, l3, l4, 335.0, math.radians(tilt))
+    try:
+        _, pose = working_range(fb, math.radians(tray), 0.0, steps=91)
+    except ValueError as exc:
+        assert "cannot move the arm" in str(exc)
+        return
+    assert closure_residual(fb, pose).max() < 1e-6
+
+
+@settings(max_examples=40, deadline=None)
+@given(stroke=st.floats(0.1, 60.0), rise=st.floats(5.0, 120.0), law_name=st.sampled_from(["cycloidal", "poly345", "modified_sine"]))
+def test_any_cam_law_either_drives_the_jaws_or_is_refused(stroke, rise, law_name):
+    import re
+    text = (TEMPLATES / "planter.toml").read_text()
+    for key, value in (("stroke", stroke), ("rise", rise), ("law", f'"{law_name}"')):
+        text = re.sub(rf"^{key} = [^#\n]*", f"{key} = {value} ", text, count=1, flags=re.M)
+    from geomgen.mechanisms import planter
+    import numpy as np
+    try:
+        p = parse_params(text, "cam.toml")
+        st_ = planter.arm_state(p, np.arange(0.0, 360.0, 5.0))
+    except ParamError as exc:
+        assert exc.key is not None and exc.key.startswith("cam.")
+        return
+    assert np.all(np.isfinite(st_["P"])) and np.all(np.isfinite(st_["Q"]))

@@ -51,9 +51,11 @@ def solve_pose(fb: FourBar, psi: np.ndarray, branch: int) -> dict[str, np.ndarra
     u = fb.arm_dir(psi)
     c2 = fb.A[None, :] - fb.l2 * u                     # centre of the second circle
     d = np.hypot(c2[:, 0], c2[:, 1])
+    if np.any(d < 1e-12):                 # concentric circles: no single crossing
+        return None
     a = (fb.l1 ** 2 - fb.l3 ** 2 + d ** 2) / (2.0 * d)
     h2 = fb.l1 ** 2 - a ** 2
-    if np.any(h2 < -1e-12) or np.any(d < 1e-12):
+    if np.any(h2 < -1e-12):
         return None
     h = np.sqrt(np.maximum(h2, 0.0))
     e = c2 / d[:, None]
