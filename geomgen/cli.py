@@ -18,8 +18,12 @@ EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 
 
 def templates_dir() -> Path:
-    """The folder of bundled templates (``templates/`` beside the package)."""
-    return Path(__file__).resolve().parent.parent / "templates"
+    """The folder of bundled templates: ``templates/`` beside the package in a checkout
+    (editable install), else ``share/geomgen/templates`` under the installation prefix."""
+    beside = Path(__file__).resolve().parent.parent / "templates"
+    if beside.is_dir():
+        return beside
+    return Path(sys.prefix) / "share" / "geomgen" / "templates"
 
 
 def _templates() -> dict[str, Path]:
