@@ -90,11 +90,16 @@ def _explain(exc: ValidationError, schema: type[BaseModel], data: dict[str, Any]
         return ParamError(f"missing key{more}", key=key, allowed=_allowed(schema, loc), file=name)
     value = err.get("input")
     shown = _show(value)
-    return ParamError(f"{err['msg'].lower()} (got {shown}){more}", key=key,
+    msg = err["msg"]
+    if msg.startswith("Value error, "):          # our own validators' messages
+        msg = msg[len("Value error, "):]
+    return ParamError(f"{msg[:1].lower()}{msg[1:]} (got {shown}){more}", key=key,
                       allowed=_allowed(schema, loc), file=name)
 
 
 def _show(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, float) and not math.isfinite(value):
         return str(value)
     text = repr(value)
