@@ -11,24 +11,14 @@ from geomgen.profiles.contour import profile_area
 
 
 
-@pytest.fixture(scope="module")
-def params(seedmeter_params):
-    return seedmeter_params
-
-
-@pytest.fixture(scope="module")
-def assembly(seedmeter_assembly):
-    return seedmeter_assembly
-
-
-def test_part_names_are_unique(assembly):
-    names = [p.name for p in assembly.parts]
+def test_part_names_are_unique(seedmeter_assembly):
+    names = [p.name for p in seedmeter_assembly.parts]
     assert len(names) == len(set(names)) == 2 * 9 + 4 + 1
-    assert set(assembly.placements) == set(names)
+    assert set(seedmeter_assembly.placements) == set(names)
 
 
-def test_every_stl_reloads_watertight_with_analytic_volume(seedmeter_out, assembly):
-    for part in assembly.parts:
+def test_every_stl_reloads_watertight_with_analytic_volume(seedmeter_out, seedmeter_assembly):
+    for part in seedmeter_assembly.parts:
         mesh = trimesh.load_mesh(seedmeter_out / "stl" / f"{part.name.replace('/', '__')}.stl", process=True)
         assert mesh.is_watertight, part.name
         assert mesh.is_winding_consistent, part.name
@@ -38,17 +28,17 @@ def test_every_stl_reloads_watertight_with_analytic_volume(seedmeter_out, assemb
             assert mesh.volume == pytest.approx(analytic, rel=0.005), part.name
 
 
-def test_carrier_volume_closed_form(seedmeter_out, params):
-    cr, gt = params.carrier, params.gear_train
+def test_carrier_volume_closed_form(seedmeter_out, seedmeter_params):
+    cr, gt = seedmeter_params.carrier, seedmeter_params.gear_train
     holes = (cr.sun_shaft_bore + cr.fit_clearance) ** 2 + gt.N * (cr.planet_shaft_bore + cr.fit_clearance) ** 2
     expected = math.pi * (cr.outer_radius ** 2 - holes / 4.0) * cr.thickness
     mesh = trimesh.load_mesh(seedmeter_out / "stl" / "left__carrier_plate.stl")
     assert mesh.volume == pytest.approx(expected, rel=0.005)
 
 
-def test_gear_volume_between_root_and_tip_discs(assembly, params):
-    gt = params.gear_train
-    sun = assembly.part("left/sun_gear")
+def test_gear_volume_between_root_and_tip_discs(seedmeter_assembly, seedmeter_params):
+    gt = seedmeter_params.gear_train
+    sun = seedmeter_assembly.part("left/sun_gear")
     bore = math.pi * (gt.sun_bore / 2) ** 2
     rf, ra = gt.m * (gt.Z1 / 2 - gt.hf), gt.m * (gt.Z1 / 2 + gt.ha)
     area = sun.volume / gt.b
@@ -58,16 +48,12 @@ def test_gear_volume_between_root_and_tip_discs(assembly, params):
     assert 0.4 < tooth_share < 0.6
 
 
-def test_planets_mesh_the_sun_without_overlap(assembly):
-    import manifold3d as m3d
-    import numpy as np
+def test_planets_mesh_the_sun_without_overlap(seedmeter_assembly):
+    from geomgen.parts.solid import to_manifold
 
     def placed(name):
-        part = assembly.part(name)
-        mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
-                        tri_verts=np.asarray(part.faces, dtype=np.uint32))
-        m = assembly.placements[name].matrix()
-        return m3d.Manifold(mesh).transform(m[:3, :])
+        m = seedmeter_assembly.placements[name].matrix()
+        return to_manifold(seedmeter_assembly.part(name)).transform(m[:3, :])
 
     sun = placed("left/sun_gear")
     for i in range(1, 5):
@@ -75,9 +61,6 @@ def test_planets_mesh_the_sun_without_overlap(assembly):
         assert overlap < 1e-6, i
     # the same check sees a planet turned half a pitch, tooth on tooth
     name = "left/planet_gear_2"
-    part = assembly.part(name)
-    mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
-                    tri_verts=np.asarray(part.faces, dtype=np.uint32))
-    m = assembly.placements[name].matrix()
-    turned = m3d.Manifold(mesh).rotate((0.0, 0.0, 180.0 / 39)).transform(m[:3, :])
+    m = seedmeter_assembly.placements[name].matrix()
+    turned = to_manifold(seedmeter_assembly.part(name)).rotate((0.0, 0.0, 180.0 / 39)).transform(m[:3, :])
     assert (sun ^ turned).volume() > 10.0

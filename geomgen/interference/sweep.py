@@ -23,7 +23,7 @@ import manifold3d as m3d
 import numpy as np
 
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses
-from geomgen.parts.solid import Part, inflated_plate
+from geomgen.parts.solid import Part, inflated_plate, to_manifold
 
 Progress = Callable[[str], None]
 
@@ -244,9 +244,7 @@ def _inside(inner: _Body, outer: _Body, mi: np.ndarray, mo: np.ndarray) -> bool:
 
 
 def _manifold(body: _Body, m: np.ndarray) -> m3d.Manifold:
-    mesh = m3d.Mesh(vert_properties=np.asarray(body.part.vertices, dtype=np.float32),
-                    tri_verts=np.asarray(body.part.faces, dtype=np.uint32))
-    return m3d.Manifold(mesh).transform(m[:3, :])
+    return to_manifold(body.part).transform(m[:3, :])
 
 
 def _penetration(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> tuple[float, float, np.ndarray]:

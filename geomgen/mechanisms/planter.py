@@ -26,7 +26,7 @@ from geomgen.kinematics.cam import CamCycle, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
-from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold
+from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold, to_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.gear import GearSpec, gear_outline, radii
 from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation
@@ -121,12 +121,9 @@ def _shift_z(part: Part, dz: float) -> Part:
 
 def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickness=0.0) -> Part:
     """One part from several solids (disjoint or not), by manifold3d union."""
-    import manifold3d as m3d
     solid = None
     for q in parts:
-        mesh = m3d.Mesh(vert_properties=np.asarray(q.vertices, dtype=np.float32),
-                        tri_verts=np.asarray(q.faces, dtype=np.uint32))
-        m = m3d.Manifold(mesh)
+        m = to_manifold(q)
         solid = m if solid is None else solid + m
     return part_from_manifold(name, solid, profile=profile, thickness=thickness, color=color, kind=kind,
                               dxf=profile is not None)

@@ -123,3 +123,10 @@ def inflated_plate(part: Part, delta: float) -> Part | None:
     solid = m3d.Manifold.extrude(cs, part.thickness + 2.0 * delta).translate((0.0, 0.0, -delta))
     return part_from_manifold(part.name + "+", solid, profile=None, thickness=0.0,
                               color=part.color, kind=part.kind)
+
+
+def to_manifold(part: Part) -> m3d.Manifold:
+    """The part's mesh back as a manifold3d solid (for booleans on placed parts)."""
+    mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
+                    tri_verts=np.asarray(part.faces, dtype=np.uint32))
+    return m3d.Manifold(mesh)
