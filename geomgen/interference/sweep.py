@@ -311,9 +311,10 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
         checked = np.unique(np.linspace(0, len(phases) - 1, 8).astype(int))
     touching = checked[bound[checked] == 0.0]
     hits = [int(i) for i in touching if _collide(a, b, ma[i], mb[i])]
+    touched = set(hits)
     contained = False
     for i in touching:
-        if i in hits:
+        if i in touched:
             continue
         if ((_boxes_hold(boxes[pair.a], boxes[pair.b], i) and _inside(a, b, ma[i], mb[i])) or
                 (_boxes_hold(boxes[pair.b], boxes[pair.a], i) and _inside(b, a, mb[i], ma[i]))):
@@ -349,7 +350,7 @@ def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
             continue
         if queries >= 4 and pair.kind != "joint" and builds < 3 and (twin is None or twin[0] > threshold):
             # built once a few distances are known, a little short so that later gains keep it valid
-            twin = _twin(a, b, ma, mb, 0.9 * best - 2.0 * slack(best))
+            twin = _twin(a, b, ma, mb, boxes[pair.a], boxes[pair.b], 0.9 * best - 2.0 * slack(best))
             builds += 1
         if twin is not None and twin[0] <= threshold and twin[1].clear_of(i):
             continue
@@ -368,9 +369,10 @@ class _TwinCheck:
     """``collide`` against a plate grown by delta: no contact (and not inside it) means the
     other part is more than delta from the plate."""
 
-    def __init__(self, other: _Body, grown: _Body, mo: np.ndarray, mg: np.ndarray) -> None:
+    def __init__(self, other: _Body, grown: _Body, mo: np.ndarray, mg: np.ndarray,
+                 boxes_o: tuple[np.ndarray, np.ndarray]) -> None:
         self.other, self.grown, self.mo, self.mg = other, grown, mo, mg
-        self.boxes_o = _world_boxes(other.corners, mo)
+        self.boxes_o = boxes_o                       # the sweep's own, not computed again
         self.boxes_g = _world_boxes(grown.corners, mg)
 
     def clear_of(self, i: int) -> bool:
@@ -381,14 +383,14 @@ class _TwinCheck:
         return True
 
 
-def _twin(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray, delta: float):
+def _twin(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray, boxes_a, boxes_b, delta: float):
     """(delta, check) for the pair's plate grown by ``delta``, or None."""
     if delta <= 0:
         return None
-    for plate, other, mp, mo in ((b, a, mb, ma), (a, b, ma, mb)):
+    for plate, other, mp, mo, boxes_o in ((b, a, mb, ma, boxes_a), (a, b, ma, mb, boxes_b)):
         grown = inflated_plate(plate.part, delta)
         if grown is not None:
-            return delta, _TwinCheck(other, _body(grown), mo, mp)
+            return delta, _TwinCheck(other, _body(grown), mo, mp, boxes_o)
     return None
 
 
