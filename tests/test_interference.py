@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from geomgen.interference.sweep import sweep
+from geomgen.interference.motion_bound import bounding_circle, cumulative, segment_bounds
+from geomgen.interference.sweep import certified_floor, sweep
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
-from geomgen.parts.solid import cylinder_z, part_from_manifold
+from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold
 import manifold3d as m3d
 
 
@@ -46,8 +47,10 @@ def test_colliding_tubes_are_caught_at_the_right_phases():
     (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
     assert r.collides
     lo, hi = math.degrees(math.acos(-2 / 3)), 360 - math.degrees(math.acos(-2 / 3))
-    assert min(r.colliding_phases_deg) == math.ceil(lo)
-    assert max(r.colliding_phases_deg) == math.floor(hi)
+    # the ends are located to the walk's fine step (0.01 deg), not the 1 deg samples
+    (first, last), = r.colliding_ranges_deg
+    assert first == pytest.approx(lo, abs=0.011) and first >= lo - 1e-9
+    assert last == pytest.approx(hi, abs=0.011) and last <= hi + 1e-9
     assert r.phase_deg == pytest.approx(180.0, abs=25.0)
     assert r.min_clearance_mm < 0.0
     assert r.penetration_volume_mm3 > 0.0
@@ -73,8 +76,10 @@ def test_a_part_wholly_inside_another_is_caught():
 def test_far_parts_cost_no_distance_queries_beyond_the_first():
     asm = _two_tubes(lambda p: 500.0 + 0.0 * p)
     (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
-    assert r.distance_queries == 1
+    # one to measure, a few to refine the bound the tube's own spin leaves
+    assert r.distance_queries <= 16
     assert r.min_clearance_mm == pytest.approx(480.0, abs=0.01)
+    assert certified_floor(r.min_clearance_mm) <= r.certified_min_mm <= r.min_clearance_mm
 
 
 def test_seedmeter_neighbouring_needles_collide_where_they_point_at_each_other(seedmeter_report):
@@ -98,3 +103,93 @@ def test_seedmeter_neighbouring_needles_collide_where_they_point_at_each_other(s
     assert len(mesh) == 8 and all(0.0 < p["min_clearance_mm"] < 0.2 for p in mesh)
     # the hopper clears the manifold ring by Dc: (78 - 12) - 65 = 1 mm
     assert pairs[("manifold_1", "hopper")]["min_clearance_mm"] == pytest.approx(1.0, abs=0.02)
+
+
+def _blade_and_post(post_radius: float) -> Assembly:
+    """A blade 0.4 mm thin from r = 10 to 70 mm spinning at 20 x the phase (20 deg per
+    1 deg of phase, so its tip moves 24 mm between 1 deg samples), and a fixed post of
+    radius 1 mm at ``post_radius`` and 10 deg: the blade sweeps through the post at
+    phases 0.5 + 18 m deg, never at a whole degree."""
+    blade = part_from_manifold("blade", m3d.Manifold.cube((60.0, 0.4, 10.0)).translate((10.0, -0.2, -5.0)),
+                               profile=None, thickness=0.0, color=(1, 1, 1), kind="blade")
+    post = part_from_manifold("post", cylinder_z(1.0, -20.0, 20.0, 0.001), profile=None, thickness=0.0,
+                              color=(1, 1, 1), kind="post")
+    at = (post_radius * math.cos(math.radians(10.0)), post_radius * math.sin(math.radians(10.0)), 0.0)
+
+    def motion(ph):
+        n = len(ph)
+        return {"blade": Poses(np.zeros((n, 3)), 20.0 * ph), "post": fixed(at, 0.0, n)}
+
+    return Assembly("test", (blade, post), motion, (PairSpec("blade", "post"),))
+
+
+def test_a_thin_fast_part_between_samples_is_caught():
+    asm = _blade_and_post(50.0)
+    # a fixed 1 deg sweep sees nothing: no overlap at any whole degree (manifold3d, not FCL)
+    poses = asm.motion(np.arange(0.0, 360.0, 1.0))
+    blade, post = (to_manifold(asm.part(n)) for n in ("blade", "post"))
+    mats = {n: poses[n].matrices() for n in ("blade", "post")}
+    assert all((blade.transform(mats["blade"][i][:3]) ^ post.transform(mats["post"][i][:3])).volume() == 0.0
+               for i in range(360))
+    (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
+    assert r.collides
+    # once per turn of the blade: 20 runs, each centred on 0.5 + 18 m deg, about 0.14 deg long
+    assert len(r.colliding_ranges_deg) == 20
+    for m, (lo, hi) in enumerate(r.colliding_ranges_deg):
+        assert lo < 0.5 + 18.0 * m < hi
+        assert 0.05 < hi - lo < 0.2
+    assert r.penetration_volume_mm3 > 0.0
+
+
+def test_a_thin_fast_part_that_clears_gets_a_certified_clearance():
+    # the post 75 mm out: 75 - 1 - 70 = 4 mm past the blade's tip corner... at best
+    asm = _blade_and_post(75.0)
+    (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
+    tip = math.hypot(70.0, 0.2)             # the blade's outer corners
+    assert not r.collides
+    assert r.min_clearance_mm == pytest.approx(75.0 - 1.0 - tip, abs=0.01)
+    assert certified_floor(r.min_clearance_mm) <= r.certified_min_mm <= r.min_clearance_mm
+
+
+def test_the_motion_bound_holds_between_fine_phases():
+    # a rod 50 mm long swinging about one end and sliding to and fro, and a fixed cube its
+    # tip runs straight at: the distance falls almost as fast as the bound allows, never faster
+    rod = part_from_manifold("a", m3d.Manifold.cube((50.0, 1.0, 1.0)).translate((0.0, -0.5, -0.5)),
+                             profile=None, thickness=0.0, color=(1, 1, 1), kind="rod")
+    cube = part_from_manifold("b", m3d.Manifold.cube((2.0, 2.0, 2.0), True), profile=None,
+                              thickness=0.0, color=(1, 1, 1), kind="cube")
+
+    def motion(ph):
+        n = len(ph)
+        x = 5.0 * np.sin(np.radians(2.0 * ph))
+        return {"a": Poses(np.column_stack([x, np.zeros(n), np.zeros(n)]), 60.0 * np.sin(np.radians(ph))),
+                "b": fixed((48.0, 30.0, 0.0), 0.0, n)}
+
+    asm = Assembly("test", (rod, cube), motion, (PairSpec("a", "b"),))
+    ph = np.linspace(0.0, 360.0, 3601)
+    poses = asm.motion(ph)
+    circles = {n: bounding_circle(asm.part(n).vertices) for n in ("a", "b")}
+    S = cumulative(segment_bounds(poses["a"], poses["b"], circles["a"], circles["b"]))
+    bodies = {n: _fcl_body(asm.part(n)) for n in ("a", "b")}
+    mats = {n: poses[n].matrices() for n in ("a", "b")}
+    d = np.array([_fcl_distance(bodies, mats, i) for i in range(len(ph))])
+    gap = 5
+    change, bound = np.abs(d[gap:] - d[:-gap]), S[gap:] - S[:-gap]
+    assert np.all(change <= bound + 1e-9)
+    assert (change / bound).max() > 0.95          # and it is nearly reached
+
+
+def _fcl_body(part):
+    import fcl
+    bvh = fcl.BVHModel()
+    bvh.beginModel(len(part.vertices), len(part.faces))
+    bvh.addSubModel(part.vertices, part.faces)
+    bvh.endModel()
+    return fcl.CollisionObject(bvh, fcl.Transform())
+
+
+def _fcl_distance(bodies, mats, i):
+    import fcl
+    for n, o in bodies.items():
+        o.setTransform(fcl.Transform(mats[n][i][:3, :3], mats[n][i][:3, 3]))
+    return fcl.distance(bodies["a"], bodies["b"], fcl.DistanceRequest(), fcl.DistanceResult())

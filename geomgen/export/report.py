@@ -152,19 +152,26 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
     inter = data.get("interference")
     if inter:
         verdict = "**collides**" if inter["collides"] else "clear"
+        st = inter["stats"]
         out += ["## Interference", "",
-                f"{len(inter['pairs'])} pairs checked at {inter['phases']} phases "
-                f"({inter['step_deg']:g} deg apart): {verdict}; smallest clearance "
-                f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). "
-                f"Each clearance is the smallest over the sampled phases, to {inter['stats']['clearance_tolerance']}.",
-                "", "| a | b | kind | min clearance (mm) | at phase (deg) | collides |", "|---|---|---|---|---|---|"]
+                f"{len(inter['pairs'])} pairs checked over the whole cycle: {verdict}; smallest clearance "
+                f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). The sweep sampled every "
+                f"{inter['step_deg']:g} deg ({inter['phases']} phases), then advanced pair by pair as far as "
+                f"the parts' computed speeds allow, {st['phases_evaluated']} checked phases in all "
+                f"({st['queries']['distance']} distance and {st['queries']['collide']} contact queries).",
+                "", st["guarantee"], "",
+                "| a | b | kind | min clearance (mm) | certified min (mm) | at phase (deg) | collides |",
+                "|---|---|---|---|---|---|---|"]
         for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
             flag = "**yes**" if pr["collides"] else "no"
             if pr.get("contained"):
                 flag += " (one inside the other)"
             if pr["collides"]:
-                flag += f", phases {pr['colliding_phases_deg']}, {pr['penetration_volume_mm3']:.1f} mm³"
-            out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | "
+                runs = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in pr["colliding_phases_deg"])
+                flag += f", phases {runs} deg, {pr['penetration_volume_mm3']:.1f} mm³"
+            cert = pr.get("certified_min_clearance_mm")
+            cert = f"{cert:.3f}" if cert is not None else ("by symmetry" if pr["kind"] == "joint" else "")
+            out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | {cert} | "
                        f"{pr['phase_deg']:g} | {flag} |")
         out.append("")
     out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]

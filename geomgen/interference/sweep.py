@@ -1,15 +1,24 @@
-"""Sweep a mechanism's checked pairs over a phase grid with python-fcl.
+"""The certified interference sweep: every checked pair over the whole cycle.
 
-One BVH per part, built once.  Each part is cut into slabs along its local z (at
-the z levels of its vertices, so a needle manifold becomes tube and needle slabs),
-each slab with its local box.  For each pair and phase the slabs' world AABBs give
-a lower bound on the parts' distance (vectorised over phases): where the boxes overlap
-``fcl.collide`` decides contact; the smallest clearance is found branch-and-bound,
-computing ``fcl.distance`` at phases in order of their lower bound until the bound
-exceeds the best distance found.  FCL does not see a part wholly inside another:
-that is tested with a point-in-mesh query wherever one box holds the other.  A
-colliding pair gets its intersection volume from manifold3d at the worst of its
-colliding phases, and a depth estimate (the intersection's thinnest extent).
+For each pair the sweep first samples the user's phase grid (``output.sweep_step``):
+slab-box lower bounds for all phases at once, ``fcl.collide`` only where a bound is
+zero, and a branch-and-bound for the smallest distance.  Then it walks the cycle by
+conservative advancement on a fine grid (``FINE_DEG``): at each checked phase it knows
+a lower bound ``d`` on the pair's distance (a box bound when that suffices, else an FCL
+distance), and the next phase it checks is the furthest one the parts cannot reach in
+between: the motion bound ``S`` (``motion_bound``) of any point of one part against the
+other stays within ``d - target``.  ``target`` is the pair's certified floor: zero for a
+colliding pair (so no further collision hides between checks), else the smallest
+clearance found less the stated tolerance ``ABS_TOL_MM + CERTIFIED_FRACTION *
+clearance``.  Between two checked phases the two-sided bound ``(d_i + d_j - D) / 2``
+is the certified minimum; where it falls below the smallest clearance by more than
+``ABS_TOL_MM``, the interval is halved (up to ``REFINE_BUDGET`` distance queries per
+pair), so the minimum is refined to 0.01 mm.
+
+FCL does not see a part wholly inside another: that is tested with a point-in-mesh
+query wherever one box holds the other.  A colliding pair gets its intersection volume
+from manifold3d at up to three of its colliding phases, and a depth estimate (the
+intersection's thinnest extent).
 """
 
 from __future__ import annotations
@@ -19,21 +28,52 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import fcl
-import manifold3d as m3d
 import numpy as np
 
-from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses
-from geomgen.parts.solid import Part, inflated_plate, to_manifold
+from geomgen.interference import narrow
+from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
+from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
+from geomgen.interference.narrow import Body, Queries
+from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
+from geomgen.parts.solid import Part
 
 Progress = Callable[[str], None]
 
 ABS_TOL_MM = 0.01
+"""Absolute part of the certified tolerance, and the refinement goal at the minimum, mm."""
+CERTIFIED_FRACTION = 0.5
+"""Relative part of the certified tolerance: between checked phases a clear pair may come
+closer than its reported clearance by at most ``ABS_TOL_MM`` plus this fraction of it."""
+FINE_DEG = 0.01
+"""Finest phase step of the walk, deg: collision edges are located to it."""
+REFINE_BUDGET = 24
+"""Distance queries a pair may spend refining its minimum after the walk."""
+REFINE_STALE = 6
+"""Refinement stops after this many queries in a row that found nothing lower."""
 
 
-def slack(clearance: float) -> float:
-    """How far (mm) a reported minimum clearance may exceed the smallest over the sampled
-    phases (the search stops once no phase left can beat the best found by more than this)."""
-    return ABS_TOL_MM if math.isfinite(clearance) else 0.0
+def certified_floor(clearance: float) -> float:
+    """The lowest clearance (mm) the certificate allows a clear pair whose smallest
+    measured clearance is ``clearance``: that less ``ABS_TOL_MM + CERTIFIED_FRACTION * it``,
+    never below 0."""
+    if not math.isfinite(clearance):
+        return 0.0
+    return max(0.0, clearance - ABS_TOL_MM - CERTIFIED_FRACTION * clearance)
+
+
+def step_target(clearance: float) -> float:
+    """The distance (mm) the walk lets a pair approach before its next check, given the
+    smallest clearance found so far.  Between checks i and j the certified bound is
+    (d_i + d_j - D) / 2 >= (d_j + target) / 2, so ``target = (1 - 2 r) c - 2 ABS_TOL``
+    (r = ``CERTIFIED_FRACTION``) keeps it above ``certified_floor(c)``; never below 0."""
+    if not math.isfinite(clearance):
+        return 0.0
+    return max(0.0, (1.0 - 2.0 * CERTIFIED_FRACTION) * clearance - 2.0 * ABS_TOL_MM)
+
+
+def tolerance_statement() -> str:
+    """The certified tolerance in words (report.json and report.md)."""
+    return f"{ABS_TOL_MM:g} mm + {CERTIFIED_FRACTION:g} x clearance"
 
 
 @dataclass
@@ -42,13 +82,16 @@ class PairResult:
 
     Attributes:
         a, b: part names.  kind: the pair's kind (see PairSpec).
-        min_clearance_mm: smallest distance over the sweep; negative: the penetration depth.
+        min_clearance_mm: smallest distance measured; negative: the penetration depth.
         phase_deg: the phase of that minimum (of the deepest overlap when colliding).
         collides: the parts overlap, or one lies inside the other, at some phase.
         contained: one part lies wholly inside the other at some phase.
-        colliding_phases_deg: every sampled phase where they overlap.
+        colliding_ranges_deg: [first, last] colliding phases of each run, deg.
         penetration_volume_mm3: intersection volume at the worst phase (colliding pairs).
-        distance_queries: narrow-phase distance queries spent on the pair.
+        certified_min_mm: proven lower bound on the distance at every phase of the cycle
+            (clear pairs; None for a joint, certified by its symmetry, or a colliding pair).
+        queries: the narrow-phase queries spent on the pair.
+        phases_evaluated: distinct phases where a narrow-phase query ran.
         point: centre of the intersection at the worst phase (colliding pairs), mm.
     """
 
@@ -59,352 +102,531 @@ class PairResult:
     phase_deg: float
     collides: bool
     contained: bool = False
-    colliding_phases_deg: list[float] = field(default_factory=list)
+    colliding_ranges_deg: list[tuple[float, float]] = field(default_factory=list)
     penetration_volume_mm3: float = 0.0
-    distance_queries: int = 0
+    certified_min_mm: float | None = None
+    queries: Queries = field(default_factory=Queries)
+    phases_evaluated: int = 0
     point: tuple[float, float, float] | None = None
+
+    @property
+    def distance_queries(self) -> int:
+        """Narrow-phase distance queries spent on the pair."""
+        return self.queries.distance
 
     def as_dict(self) -> dict:
         """The report.json entry."""
         d = {"a": self.a, "b": self.b, "kind": self.kind,
              "min_clearance_mm": self.min_clearance_mm, "phase_deg": self.phase_deg,
              "collides": self.collides}
+        if self.certified_min_mm is not None:
+            d["certified_min_clearance_mm"] = self.certified_min_mm
         if self.collides:
             d["contained"] = self.contained
-            d["colliding_phases_deg"] = _ranges(self.colliding_phases_deg)
+            d["colliding_phases_deg"] = [list(r) for r in self.colliding_ranges_deg]
             d["penetration_volume_mm3"] = self.penetration_volume_mm3
         return d
 
 
-def _ranges(phases: list[float]) -> list[list[float]]:
-    """Sorted phases as [first, last] runs of consecutive grid phases."""
-    if not phases:
-        return []
-    ph = sorted(phases)
-    steps = np.diff(ph)
-    step = float(np.min(steps)) if len(steps) else 0.0
-    runs, start, prev = [], ph[0], ph[0]
-    for x in ph[1:]:
-        if x - prev > step * 1.5:
-            runs.append([start, prev])
-            start = x
-        prev = x
-    runs.append([start, prev])
-    return runs
-
-
-@dataclass
-class _Body:
-    part: Part
-    geom: fcl.BVHModel
-    obj: fcl.CollisionObject
-    corners: np.ndarray          # (s, 8, 3) local box corners of each slab
-    rings: np.ndarray            # (s, 4): r_min, r_max about the local z axis, z0, z1
-
-
-def _axis_distance(tri: np.ndarray) -> np.ndarray:
-    """(k,) distance in x-y from the z axis to each triangle (k, 3, 3) seen along z."""
-    p = tri[:, :, :2]
-    a, b, c = p[:, 0], p[:, 1], p[:, 2]
-
-    def cross(u, v):
-        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-
-    o = np.zeros_like(a)
-    s1, s2, s3 = cross(b - a, o - a), cross(c - b, o - b), cross(a - c, o - c)
-    inside = ((s1 >= 0) & (s2 >= 0) & (s3 >= 0)) | ((s1 <= 0) & (s2 <= 0) & (s3 <= 0))
-
-    def seg(u, v):
-        d = v - u
-        t = np.clip(-(u * d).sum(axis=1) / np.maximum((d * d).sum(axis=1), 1e-300), 0.0, 1.0)
-        q = u + t[:, None] * d
-        return np.hypot(q[:, 0], q[:, 1])
-
-    dist = np.minimum(np.minimum(seg(a, b), seg(b, c)), seg(c, a))
-    return np.where(inside, 0.0, dist)
-
-
-def slab_boxes(vertices: np.ndarray, faces: np.ndarray, max_slabs: int = 64) -> tuple[np.ndarray, np.ndarray]:
-    """Local boxes (s, 2, 3) and rings (s, 4) covering a mesh slab by slab along z, mm.
-
-    Slabs run between the mesh's distinct vertex z levels (at most ``max_slabs``
-    evenly spaced otherwise); each holds every triangle that reaches into it, cut to
-    the slab in z.  A ring is (r_min, r_max, z0, z1) about the local z axis, the
-    axis every part turns about.  Neighbouring slabs with the same bounds merge.
-    """
-    zs = np.unique(np.round(vertices[:, 2], 6))
-    if len(zs) > max_slabs + 1:
-        zs = np.linspace(zs[0], zs[-1], max_slabs + 1)
-    tri = vertices[faces]
-    tlo, thi = tri.min(axis=1), tri.max(axis=1)
-    rmax = np.hypot(tri[:, :, 0], tri[:, :, 1]).max(axis=1)
-    rmin = _axis_distance(tri)
-    boxes: list[np.ndarray] = []
-    rings: list[np.ndarray] = []
-    for z0, z1 in zip(zs[:-1], zs[1:]):
-        sel = (tlo[:, 2] <= z1) & (thi[:, 2] >= z0)   # faces lying in a slab boundary count
-        if not sel.any():
-            continue
-        lo = np.r_[tlo[sel, :2].min(axis=0), z0]
-        hi = np.r_[thi[sel, :2].max(axis=0), z1]
-        ring = np.array([rmin[sel].min(), rmax[sel].max(), z0, z1])
-        if (boxes and np.allclose(boxes[-1][0, :2], lo[:2]) and np.allclose(boxes[-1][1, :2], hi[:2])
-                and np.allclose(rings[-1][:2], ring[:2])):
-            boxes[-1][1, 2] = z1
-            rings[-1][3] = z1
-        else:
-            boxes.append(np.array([lo, hi]))
-            rings.append(ring)
-    if not boxes:
-        boxes.append(np.array([vertices.min(axis=0), vertices.max(axis=0)]))
-        rings.append(np.array([0.0, np.inf, -np.inf, np.inf]))
-    return np.array(boxes), np.array(rings)
-
-
-def _body(part: Part) -> _Body:
-    bvh = fcl.BVHModel()
-    bvh.beginModel(len(part.vertices), len(part.faces))
-    bvh.addSubModel(part.vertices, part.faces)
-    bvh.endModel()
+def _body(part: Part) -> Body:
+    geom, convex = narrow.fcl_geometry(part)
     boxes, rings = slab_boxes(part.vertices, part.faces)
-    idx = np.array([[i, j, k] for i in (0, 1) for j in (0, 1) for k in (0, 1)])
-    corners = np.stack([np.stack([b[idx[:, 0], 0], b[idx[:, 1], 1], b[idx[:, 2], 2]], axis=1) for b in boxes])
-    return _Body(part, bvh, fcl.CollisionObject(bvh, fcl.Transform()), corners, rings)
+    return Body(part, geom, fcl.CollisionObject(geom, fcl.Transform()), slab_corners(boxes), rings,
+                convex, bounding_circle(part.vertices))
 
 
-def _world_boxes(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """World AABBs (lo, hi), each (n, s, 3), of slab corners (s, 8, 3) under transforms (n, 4, 4)."""
-    w = np.einsum("nij,skj->nski", m[:, :3, :3], corners) + m[:, None, None, :3, 3]
-    return w.min(axis=2), w.max(axis=2)
-
-
-def _lower_bound(a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarray],
-                 ra: np.ndarray, rb: np.ndarray, ma: np.ndarray, mb: np.ndarray) -> np.ndarray:
-    """(n,) lower bound on the distance of two slabbed parts at each phase, mm.
-
-    Per slab pair, the larger of the world-box gap and the ring gap (parts turn about
-    z, so a slab stays within its ring about the part's axis), then the smallest over
-    slab pairs.
-    """
-    (alo, ahi), (blo, bhi) = a, b
-    gap = np.maximum(0.0, np.maximum(alo[:, :, None, :] - bhi[:, None, :, :],
-                                     blo[:, None, :, :] - ahi[:, :, None, :]))
-    box = np.sqrt((gap ** 2).sum(axis=3))
-    d = np.hypot(*(ma[:, :2, 3] - mb[:, :2, 3]).T)[:, None, None]
-    za0, za1 = ra[None, :, None, 2] + ma[:, 2, 3][:, None, None], ra[None, :, None, 3] + ma[:, 2, 3][:, None, None]
-    zb0, zb1 = rb[None, None, :, 2] + mb[:, 2, 3][:, None, None], rb[None, None, :, 3] + mb[:, 2, 3][:, None, None]
-    dz = np.maximum(0.0, np.maximum(za0 - zb1, zb0 - za1))
-    amin, amax = ra[None, :, None, 0], ra[None, :, None, 1]
-    bmin, bmax = rb[None, None, :, 0], rb[None, None, :, 1]
-    dxy = np.maximum(0.0, np.maximum(np.maximum(d - amax - bmax, bmin - d - amax), amin - d - bmax))
-    ring = np.sqrt(dxy ** 2 + dz ** 2)
-    return np.maximum(box, ring).min(axis=(1, 2))
-
-
-def _boxes_hold(inner: tuple[np.ndarray, np.ndarray], outer: tuple[np.ndarray, np.ndarray], i: int) -> bool:
-    """Whether the overall box of ``inner`` lies inside that of ``outer`` at phase i."""
-    ilo, ihi = inner[0][i].min(axis=0), inner[1][i].max(axis=0)
-    olo, ohi = outer[0][i].min(axis=0), outer[1][i].max(axis=0)
-    return bool(np.all(ilo >= olo) and np.all(ihi <= ohi))
-
-
-def _transform(m: np.ndarray) -> fcl.Transform:
-    return fcl.Transform(m[:3, :3], m[:3, 3])
-
-
-def _distance(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> float:
-    a.obj.setTransform(_transform(ma))
-    b.obj.setTransform(_transform(mb))
-    return float(fcl.distance(a.obj, b.obj, fcl.DistanceRequest(), fcl.DistanceResult()))
-
-
-def _collide(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> bool:
-    a.obj.setTransform(_transform(ma))
-    b.obj.setTransform(_transform(mb))
-    return fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()) > 0
-
-
-def winding_number(point: np.ndarray, vertices: np.ndarray, faces: np.ndarray) -> float:
-    """Generalised winding number of a closed, outward-wound mesh about ``point`` (3,):
-    1 inside, 0 outside (the sum of the triangles' signed solid angles over 4 pi)."""
-    a, b, c = (vertices[faces[:, k]] - point for k in range(3))
-    la, lb, lc = (np.linalg.norm(v, axis=1) for v in (a, b, c))
-    det = np.einsum("ij,ij->i", a, np.cross(b, c))
-    den = (la * lb * lc + np.einsum("ij,ij->i", a, b) * lc + np.einsum("ij,ij->i", b, c) * la
-           + np.einsum("ij,ij->i", c, a) * lb)
-    return float(np.sum(2.0 * np.arctan2(det, den)) / (4.0 * np.pi))
-
-
-def _inside(inner: _Body, outer: _Body, mi: np.ndarray, mo: np.ndarray) -> bool:
-    """Whether a vertex of ``inner`` lies inside ``outer`` (both placed)."""
-    p = inner.part.vertices[:1]
-    world = p @ mi[:3, :3].T + mi[:3, 3]
-    local = (world - mo[:3, 3]) @ mo[:3, :3]
-    return winding_number(local[0], outer.part.vertices, outer.part.faces) > 0.5
-
-
-def _manifold(body: _Body, m: np.ndarray) -> m3d.Manifold:
-    return to_manifold(body.part).transform(m[:3, :])
-
-
-def _penetration(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray) -> tuple[float, float, np.ndarray]:
-    """Intersection volume (mm^3), thinnest extent (mm) and centre (3,) of the two placed parts."""
-    inter = _manifold(a, ma) ^ _manifold(b, mb)
-    vol = float(inter.volume())
-    if vol <= 0.0:
-        return 0.0, 0.0, ma[:3, 3].copy()
-    pts = np.asarray(inter.to_mesh64().vert_properties)[:, :3]
-    # thinnest extent along the intersection's principal axes
-    centred = pts - pts.mean(axis=0)
-    _, _, axes = np.linalg.svd(centred, full_matrices=False)
-    proj = centred @ axes.T
-    depth = float(np.min(proj.max(axis=0) - proj.min(axis=0)))
-    return vol, depth, (pts.min(axis=0) + pts.max(axis=0)) / 2.0
-
-
-def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
-          progress: Progress = lambda s: None) -> list[PairResult]:
-    """Check every pair of ``assembly`` at ``phases_deg``.
-
-    Args:
-        assembly: parts, motion and pairs.
-        phases_deg: (n,) phases to sample, deg.
-        progress: called with a short status as pairs finish.
-
-    Returns:
-        One result per pair, in the assembly's pair order.
-    """
-    phases = np.asarray(phases_deg, dtype=float)
-    names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
-    shared: dict[int, _Body] = {}     # parts that share a mesh share a BVH
-    bodies = {}
+def _bodies(assembly: Assembly, names: set[str]) -> dict[str, Body]:
+    """One FCL geometry per mesh (parts that share a mesh share it), one object per part."""
+    shared: dict[int, Body] = {}
+    out = {}
     for p in assembly.parts:
         if p.name in names:
             key = id(p.vertices)
             if key not in shared:
                 shared[key] = _body(p)
             s = shared[key]
-            bodies[p.name] = _Body(p, s.geom, fcl.CollisionObject(s.geom, fcl.Transform()), s.corners,
-                                   s.rings)
-    poses: dict[str, Poses] = assembly.motion(phases)
-    mats = {n: poses[n].matrices() for n in bodies}
-    boxes = {n: _world_boxes(bodies[n].corners, mats[n]) for n in bodies}
+            out[p.name] = Body(p, s.geom, fcl.CollisionObject(s.geom, fcl.Transform()), s.corners,
+                               s.rings, s.convex, s.circle)
+    return out
+
+
+@dataclass
+class _Grid:
+    """The coarse grid (the user's step) inside the fine grid of the walk.
+
+    Coarse phase c is fine node c * k; fine node i is at phase start + i * h.
+    """
+
+    phases: np.ndarray            # (n,) coarse phases, deg
+    k: int                        # fine nodes per coarse step
+    h: float                      # fine step, deg
+    fine: np.ndarray              # (n * k + 1,) fine phases, deg (the last closes the cycle)
+    poses: dict[str, Poses]       # each part's poses at the fine phases
+    mats: dict[str, np.ndarray]   # each part's (n, 4, 4) transforms at the coarse phases
+    boxes: dict[str, tuple[np.ndarray, np.ndarray]]   # slab world boxes at the coarse phases
+    frames: list[Poses]           # fixed and turning-in-place frames to bound motion in
+    circles: dict[str, tuple[np.ndarray, float]]      # each part's bounding circle
+    _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
+
+    def chords(self, name: str, frame: int) -> np.ndarray:
+        """(N - 1,) motion bound of part ``name``'s points per fine segment, seen from
+        frame ``frame`` (computed once)."""
+        key = (name, frame)
+        if key not in self._chords:
+            self._chords[key] = chords(self.poses[name], self.frames[frame], self.circles[name])
+        return self._chords[key]
+
+    def motion_bound(self, a: str, b: str) -> np.ndarray:
+        """(N - 1,) bound per fine segment on how much the distance of a and b can shrink."""
+        frames = tuple((self.chords(a, f), self.chords(b, f)) for f in range(len(self.frames)))
+        return segment_bounds(self.poses[a], self.poses[b], self.circles[a], self.circles[b],
+                              frames=frames)
+
+    def matrix(self, name: str, i: int) -> np.ndarray:
+        """4x4 transform of part ``name`` at fine node i."""
+        p = self.poses[name]
+        if i % self.k == 0 and i // self.k < len(self.phases):
+            return self.mats[name][i // self.k]
+        return pose_matrices(p.translate[i:i + 1], p.rotate_z[i:i + 1])[0]
+
+
+def _grid(assembly: Assembly, names: set[str], phases: np.ndarray, bodies: dict[str, Body]) -> _Grid:
+    if len(phases) > 1:
+        step = float(phases[1] - phases[0])
+        if step <= 0 or not np.allclose(np.diff(phases), step, rtol=0.0, atol=1e-9 * max(1.0, step)):
+            raise ValueError("the sweep needs evenly spaced, increasing phases")
+    else:
+        step = assembly.cycle_deg
+    k = max(1, int(math.ceil(step / FINE_DEG - 1e-9)))
+    h = step / k
+    fine = phases[0] + h * np.arange(len(phases) * k + 1)
+    poses = assembly.motion(fine)
+    poses = {n: poses[n] for n in names}
+    mats = {n: pose_matrices(poses[n].translate[::k][:len(phases)], poses[n].rotate_z[::k][:len(phases)])
+            for n in names}
+    boxes = {n: world_boxes(bodies[n].corners, mats[n]) for n in names}
+    return _Grid(phases, k, h, fine, poses, mats, boxes, _frames(poses, len(fine)),
+                 {n: bodies[n].circle for n in names})
+
+
+MAX_FRAMES = 6
+
+
+def _frames(poses: dict[str, Poses], n: int) -> list[Poses]:
+    """The fixed frame and the distinct frames of parts that turn in place (a carrier):
+    two parts on a carrier move little against it however fast they move in the machine."""
+    out = [Poses(np.zeros((n, 3)), np.zeros(n))]
+    seen = {b""}
+    for name in sorted(poses):
+        p = poses[name]
+        if np.ptp(p.translate, axis=0).max() > 1e-9:
+            continue
+        turn = np.round(p.rotate_z - p.rotate_z[0], 9)
+        # a frame turning about a fixed point: the same whatever its angle at phase 0
+        key = b"" if not turn.any() else np.round(p.translate[0, :2], 9).tobytes() + turn.tobytes()
+        if key not in seen and len(out) < MAX_FRAMES:
+            seen.add(key)
+            out.append(p)
+    return out
+
+
+def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
+          progress: Progress = lambda s: None) -> list[PairResult]:
+    """Check every pair of ``assembly`` over its whole cycle.
+
+    Args:
+        assembly: parts, motion and pairs.
+        phases_deg: (n,) evenly spaced phases, deg: the coarse samples; the certified
+            walk covers from the first to one step past the last.
+        progress: called with a short status as pairs finish.
+
+    Returns:
+        One result per pair, in the assembly's pair order.
+
+    Raises:
+        ValueError: the phases are not evenly spaced.
+    """
+    phases = np.asarray(phases_deg, dtype=float)
+    names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
+    bodies = _bodies(assembly, names)
+    grid = _grid(assembly, names, phases, bodies)
     results = []
     for k, pair in enumerate(assembly.pairs, start=1):
-        results.append(_sweep_pair(pair, bodies, mats, boxes, phases))
+        results.append(_sweep_pair(pair, bodies, grid))
         if k % 5 == 0 or k == len(assembly.pairs):
             progress(f"interference {k}/{len(assembly.pairs)} pairs")
     return results
 
 
-def _sweep_pair(pair: PairSpec, bodies, mats, boxes, phases) -> PairResult:
-    a, b = bodies[pair.a], bodies[pair.b]
-    ma, mb = mats[pair.a], mats[pair.b]
-    bound = _lower_bound(boxes[pair.a], boxes[pair.b], a.rings, b.rings, ma, mb)
-    checked = np.arange(len(phases))
+def _walk_range(pair: PairSpec, grid: _Grid) -> tuple[int, int]:
+    """First and last fine node the pair is checked over."""
+    last = len(grid.fine) - 1
     if pair.window_deg is not None:
         lo, hi = pair.window_deg
-        checked = checked[(phases >= lo) & (phases <= hi)]
-        bound = np.where((phases >= lo) & (phases <= hi), bound, np.inf)
+        start = int(math.ceil((lo - grid.fine[0]) / grid.h - 1e-9))
+        if hi <= lo:
+            return start, start                   # a single phase
+        end = int(math.ceil((hi - grid.fine[0]) / grid.h - 1e-9)) - 1     # up to, not at, its end
+        return max(start, 0), min(max(end, start), last)
+    if pair.period_deg:
+        return 0, min(last, int(math.ceil(pair.period_deg / grid.h - 1e-9)))
+    return 0, last
+
+
+class _Pair:
+    """The queries of one pair at fine nodes, cached, counted."""
+
+    def __init__(self, pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> None:
+        self.pair, self.grid = pair, grid
+        self.a, self.b = bodies[pair.a], bodies[pair.b]
+        self.q = Queries()
+        self.exact: dict[int, float] = {}      # fine node -> distance (0: colliding)
+        self.contact: dict[int, bool] = {}     # fine node -> whether the parts overlap there
+        self.hits: set[int] = set()            # fine nodes found colliding
+        self.queried: set[int] = set()         # fine nodes where FCL was asked
+        self.contained = False
+        self.coarse_bound = lower_bound(grid.boxes[pair.a], grid.boxes[pair.b], self.a.rings, self.b.rings,
+                                        grid.mats[pair.a], grid.mats[pair.b])
+        # the motion is planar: where the parts' z offset is fixed, slabs apart in z stay apart
+        dz = grid.poses[pair.a].translate[:, 2] - grid.poses[pair.b].translate[:, 2]
+        self.moving_z = bool(np.ptp(dz) > 1e-9)
+        za = self.a.rings[:, 2:4] + dz[0]
+        zb = self.b.rings[:, 2:4]
+        gap = np.maximum(0.0, np.maximum(za[:, None, 0] - zb[None, :, 1], zb[None, :, 0] - za[:, None, 1]))
+        self.z_split = bool((gap > 0.0).any())
+        self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
+        self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
+        self.coarse_overlap_bound: np.ndarray | None = None
+
+    def evaluated(self) -> int:
+        """Distinct fine nodes where a narrow-phase query ran."""
+        return len(self.queried)
+
+    def mats(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        return self.grid.matrix(self.pair.a, i), self.grid.matrix(self.pair.b, i)
+
+    def bound(self, i: int) -> float:
+        """Box lower bound on the distance at fine node i, mm."""
+        g = self.grid
+        if i % g.k == 0 and i // g.k < len(g.phases):
+            return float(self.coarse_bound[i // g.k])
+        self.q.bound += 1
+        ma, mb = self.mats(i)
+        ba = world_boxes(self.a.corners, ma[None])
+        bb = world_boxes(self.b.corners, mb[None])
+        return float(lower_bound(ba, bb, self.a.rings, self.b.rings, ma[None], mb[None])[0])
+
+    def _inside(self, i: int) -> bool:
+        ma, mb = self.mats(i)
+        ba = world_boxes(self.a.corners, ma[None])
+        bb = world_boxes(self.b.corners, mb[None])
+        return ((boxes_hold(ba, bb, 0) and narrow.inside(self.a, self.b, ma, mb, self.q)) or
+                (boxes_hold(bb, ba, 0) and narrow.inside(self.b, self.a, mb, ma, self.q)))
+
+    def colliding(self, i: int) -> bool:
+        """Whether the parts overlap (or one holds the other) at fine node i."""
+        if i in self.contact:
+            return self.contact[i]
+        hit = False
+        if self.bound(i) == 0.0:
+            self.queried.add(i)
+            ma, mb = self.mats(i)
+            hit = narrow.collide(self.a, self.b, ma, mb, self.q)
+            if not hit and self._inside(i):
+                self.contained = hit = True
+            elif hit and not self.contained and ((self.b.convex and narrow.holds(self.b, self.a, mb, ma, self.q))
+                                                 or (self.a.convex and narrow.holds(self.a, self.b, ma, mb, self.q))):
+                self.contained = True
+        self.contact[i] = hit
+        if hit:
+            self.hits.add(i)
+            self.exact[i] = 0.0
+        return hit
+
+    def distance(self, i: int, *, containment: bool = True) -> float:
+        """Distance at fine node i, mm; 0 where the parts overlap.
+
+        Args:
+            containment: also test whether one part lies inside the other where one box
+                holds the other.  The walk leaves it out: moving continuously, a part
+                cannot get inside another without its surface crossing the other's.
+        """
+        if i in self.exact:
+            return self.exact[i]
+        if self.contact.get(i, False):
+            return 0.0
+        ma, mb = self.mats(i)
+        self.queried.add(i)
+        d = narrow.distance(self.a, self.b, ma, mb, self.q)
+        if d == 0.0 or (containment and i not in self.contact and self._holds(i)):
+            if self.colliding(i):                 # meeting surfaces, or one inside the other
+                return 0.0
+        self.exact[i] = d
+        return d
+
+    def _holds(self, i: int) -> bool:
+        """Whether one part's box holds the other's at fine node i (containment possible)."""
+        ma, mb = self.mats(i)
+        ba = world_boxes(self.a.corners, ma[None])
+        bb = world_boxes(self.b.corners, mb[None])
+        return boxes_hold(ba, bb, 0) or boxes_hold(bb, ba, 0)
+
+    def overlap_value(self, i: int, d: float) -> float:
+        """Lower bound (mm) on the distance of the slab pairs that overlap in z at node i,
+        given a lower bound ``d`` on the whole distance there (inf: no such pairs)."""
+        if self.moving_z or not self.z_split:
+            return d
+        return max(d, self.walk_bound(i))
+
+    def walk_bound(self, i: int) -> float:
+        """Lower bound (mm) on the distance of the slab pairs that overlap in z at fine node
+        i (the others keep their z gap, ``z_floor``, at every phase)."""
+        if self.moving_z or not self.z_split:
+            return self.bound(i)
+        if self.overlap_z is None:
+            return math.inf
+        g = self.grid
+        if i % g.k == 0 and i // g.k < len(g.phases):
+            if self.coarse_overlap_bound is None:
+                self.coarse_overlap_bound = lower_bound(
+                    g.boxes[self.pair.a], g.boxes[self.pair.b], self.a.rings, self.b.rings,
+                    g.mats[self.pair.a], g.mats[self.pair.b], mask=self.overlap_z)
+            return float(self.coarse_overlap_bound[i // g.k])
+        self.q.bound += 1
+        ma, mb = self.mats(i)
+        ba = world_boxes(self.a.corners, ma[None])
+        bb = world_boxes(self.b.corners, mb[None])
+        return float(lower_bound(ba, bb, self.a.rings, self.b.rings, ma[None], mb[None],
+                                 mask=self.overlap_z)[0])
+
+
+def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:
+    pc = _Pair(pair, bodies, grid)
+    k, n = grid.k, len(grid.phases)
     if pair.kind == "joint":
-        # a turn about the common axis: the same contact state all round; check 8 phases
-        checked = np.unique(np.linspace(0, len(phases) - 1, 8).astype(int))
-    touching = checked[bound[checked] == 0.0]
-    hits = [int(i) for i in touching if _collide(a, b, ma[i], mb[i])]
-    touched = set(hits)
-    contained = False
-    for i in touching:
-        if i in touched:
-            continue
-        if ((_boxes_hold(boxes[pair.a], boxes[pair.b], i) and _inside(a, b, ma[i], mb[i])) or
-                (_boxes_hold(boxes[pair.b], boxes[pair.a], i) and _inside(b, a, mb[i], ma[i]))):
-            hits.append(int(i))
-            contained = True
-    if hits:
-        hits.sort()
-        sample = hits if len(hits) <= 3 else [hits[j] for j in np.linspace(0, len(hits) - 1, 3).astype(int)]
-        pen = [(_penetration(a, b, ma[i], mb[i]), i) for i in sample]
-        (vol, depth, centre), worst = max(pen, key=lambda t: t[0][0])
-        if contained and vol == 0.0:
-            depth = 0.0
-        return PairResult(pair.a, pair.b, pair.kind, -depth, float(phases[worst]), True, contained,
-                          [float(phases[i]) for i in hits], vol, 0, tuple(map(float, centre)))
-    if pair.kind == "joint":
-        order = checked
-    elif pair.period_deg:
-        # the relative motion repeats: the gap over one period is the gap over the cycle
-        order = np.nonzero(phases - phases[0] < pair.period_deg - 1e-9)[0]
-        order = order[np.argsort(bound[order], kind="stable")]
+        # a turn about the common axis, bore and shaft round: the same state all round
+        nodes = [int(c) * k for c in np.unique(np.linspace(0, n - 1, 8).astype(int))]
+        for i in nodes:
+            pc.colliding(i)
+        if pc.hits:
+            return _colliding_result(pc, [])
+        best = min(nodes, key=pc.distance)
+        return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
+                          queries=pc.q, phases_evaluated=pc.evaluated())
+    w0, w1 = _walk_range(pair, grid)
+    if not pc.moving_z and pc.overlap_z is None:
+        # every slab of one part is apart in z from every slab of the other, and stays so:
+        # where they are nearest in x-y the distance is the z gap
+        nearest = min(range(w0, w1 + 1, k), key=lambda i: (pc.bound(i), i))
+        d = pc.distance(nearest)
+        if d - pc.z_floor <= refine_tolerance(d):
+            return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
+                              certified_min_mm=pc.z_floor, queries=pc.q, phases_evaluated=pc.evaluated())
+    ranges, nodes, S = _walk(pc, w0, w1)
+    if pc.hits:
+        return _colliding_result(pc, ranges)
+    if not pc.exact:                    # never near enough to ask: measure where nearest
+        pc.distance(min(nodes, key=lambda n: (n[1], n[0]))[0])
+    certified = _refine(pc, nodes, S, w0)
+    best = min(pc.exact, key=lambda i: (pc.exact[i], i))
+    return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
+                      certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
+
+
+Node = tuple[int, float, float]
+"""A checked fine node: (index, lower bound on the distance, lower bound on the distance of
+the slab pairs that overlap in z)."""
+
+
+def _walk(pc: _Pair, w0: int, w1: int) -> tuple[list[tuple[int, int]], list[Node], np.ndarray]:
+    """Conservative advancement from fine node w0 to w1.
+
+    Returns:
+        The colliding runs (first, last fine node), the checked nodes, and the motion bound
+        S over the range (S[i - w0]: cumulative, mm).
+    """
+    g = pc.grid
+    if w1 > w0:
+        S = cumulative(g.motion_bound(pc.pair.a, pc.pair.b)[w0:w1])
     else:
-        order = np.argsort(bound, kind="stable")
-    if len(order) > 16:
-        # a coarse pass first finds a good best early, so the bounds and the grown plate
-        # then skip most of the rest
-        coarse = order[order % 8 == 0]
-        order = np.concatenate([coarse, order[order % 8 != 0]])
-    best, where, queries = math.inf, int(order[0]), 0
-    twin, builds = None, 0    # a plate of the pair grown short of the threshold: a cheap test
-    for i in order:
-        threshold = best - slack(best)
-        if bound[i] >= threshold:
+        S = np.zeros(1)
+    best = min(pc.exact.values(), default=math.inf)
+    nodes: list[Node] = []
+    ranges: list[tuple[int, int]] = []
+
+    def reach(i: int, full: float, over: float) -> int:
+        """The next node to check: as far as the parts cannot close the allowance."""
+        target = 0.0 if pc.hits else step_target(best)
+        allowance = full - target
+        if pc.z_floor >= (0.0 if pc.hits else certified_floor(best)):
+            allowance = max(allowance, over - target)   # the z-apart slab pairs hold the floor
+        return furthest_node(S, i - w0, allowance, w1 - w0) + w0
+
+    i = w0
+    while True:
+        full = pc.bound(i)
+        if full == 0.0 and pc.distance(i, containment=i == w0) == 0.0 and pc.colliding(i):
+            first = last = i
+            while last < w1:                     # through the collision by coarse steps
+                j = min(last + g.k, w1)
+                if not pc.colliding(j):
+                    lo, hi = last, j             # then back to its end, to the fine step
+                    while hi - lo > 1:
+                        mid = (lo + hi) // 2
+                        lo, hi = (mid, hi) if pc.colliding(mid) else (lo, mid)
+                    last = lo
+                    break
+                last = j
+            ranges.append((first, last))
+            nodes += [(first, 0.0, 0.0), (last, 0.0, 0.0)]
+            if last >= w1:
+                break
+            i = last + 1
             continue
-        if queries >= 4 and pair.kind != "joint" and builds < 3 and (twin is None or twin[0] > threshold):
-            # built once a few distances are known, a little short so that later gains keep it valid
-            twin = _twin(a, b, ma, mb, boxes[pair.a], boxes[pair.b], 0.9 * best - 2.0 * slack(best))
-            builds += 1
-        if twin is not None and twin[0] <= threshold and twin[1].clear_of(i):
-            continue
-        d = _distance(a, b, ma[i], mb[i])
-        queries += 1
-        if d < best:
-            best, where = d, int(i)
-    if not math.isfinite(best):       # nothing within the window came close enough to ask
-        where = int(checked[np.argmin(bound[checked])]) if len(checked) else 0
-        best = float(bound[where]) if len(checked) else math.inf
-    return PairResult(pair.a, pair.b, pair.kind, float(best), float(phases[where]), False,
-                      distance_queries=queries)
+        if i in pc.exact:
+            full = pc.exact[i]
+            best = min(best, full)
+        over = pc.overlap_value(i, full)
+        weak = full < best if i >= w1 else reach(i, full, over) < min(i + g.k, w1)
+        if weak:                                  # the box bound is too weak here: ask FCL
+            full = pc.distance(i, containment=False)
+            if full == 0.0 and pc.colliding(i):
+                continue                          # a contact: handled above
+            best = min(best, full)
+            over = pc.overlap_value(i, full)
+        nodes.append((i, full, over))
+        if i >= w1:
+            break
+        # every node up to the next is certified; a forced single step (too little allowance
+        # for one fine segment) is checked at its end, and the two-sided bound shows its doubt
+        i = reach(i, full, over)
+    return ranges, nodes, S
 
 
-class _TwinCheck:
-    """``collide`` against a plate grown by delta: no contact (and not inside it) means the
-    other part is more than delta from the plate."""
-
-    def __init__(self, other: _Body, grown: _Body, mo: np.ndarray, mg: np.ndarray,
-                 boxes_o: tuple[np.ndarray, np.ndarray]) -> None:
-        self.other, self.grown, self.mo, self.mg = other, grown, mo, mg
-        self.boxes_o = boxes_o                       # the sweep's own, not computed again
-        self.boxes_g = _world_boxes(grown.corners, mg)
-
-    def clear_of(self, i: int) -> bool:
-        if _collide(self.other, self.grown, self.mo[i], self.mg[i]):
-            return False
-        if _boxes_hold(self.boxes_o, self.boxes_g, i) and _inside(self.other, self.grown, self.mo[i], self.mg[i]):
-            return False
-        return True
+def _interval_bound(vi: float, vj: float, moved: float) -> float:
+    """Lowest distance (mm) possible between two phases with distance bounds vi and vj
+    when neither part can move more than ``moved`` against the other in between."""
+    if math.isinf(vi) and math.isinf(vj):
+        return math.inf
+    if abs(vi - vj) <= moved:
+        return (vi + vj - moved) / 2.0
+    return max(vi, vj) - moved
 
 
-def _twin(a: _Body, b: _Body, ma: np.ndarray, mb: np.ndarray, boxes_a, boxes_b, delta: float):
-    """(delta, check) for the pair's plate grown by ``delta``, or None."""
-    if delta <= 0:
-        return None
-    for plate, other, mp, mo, boxes_o in ((b, a, mb, ma, boxes_a), (a, b, ma, mb, boxes_b)):
-        grown = inflated_plate(plate.part, delta)
-        if grown is not None:
-            return delta, _TwinCheck(other, _body(grown), mo, mp, boxes_o)
-    return None
+def _certified(pc: _Pair, u: Node, v: Node, moved: float) -> float:
+    """Certified lower bound (mm) between two checked nodes: from the distance bounds, or
+    from the z-overlapping slab pairs' bounds and the z gap of the rest."""
+    return max(_interval_bound(u[1], v[1], moved),
+               min(pc.z_floor, _interval_bound(u[2], v[2], moved)))
+
+
+def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
+    """Branch and bound: halve the interval with the weakest bound, while it lies more than
+    ``refine_tolerance`` below the smallest clearance measured, up to ``REFINE_BUDGET``
+    distance queries or ``REFINE_STALE`` in a row that find nothing lower (a minimum
+    between checks is found and measured to that tolerance).
+
+    Returns:
+        The certified minimum over the walk (mm): the smallest interval bound.
+    """
+    known = {n[0]: n for n in walked}
+    lo, hi = min(known), max(known)
+    for i, d in pc.exact.items():             # the coarse pass's distances too
+        if lo <= i <= hi and (i not in known or known[i][1] < d):
+            known[i] = (i, d, pc.overlap_value(i, d))
+    nodes = sorted(known.values())
+    if len(nodes) == 1:
+        return float(max(nodes[0][1], min(pc.z_floor, nodes[0][2])))
+
+    def bounds() -> list[float]:
+        return [_certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0]) for u, v in zip(nodes[:-1], nodes[1:])]
+
+    stale = 0
+    for _ in range(REFINE_BUDGET):
+        best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
+        if stale >= REFINE_STALE:
+            break                                # the bound is loose, not the minimum low
+        b = bounds()
+        open_ = [t for t, x in enumerate(b) if x < best - refine_tolerance(best)
+                 and nodes[t + 1][0] - nodes[t][0] > 1]
+        if not open_:
+            break
+        t = min(open_, key=lambda t: (b[t], t))         # branch and bound: the weakest first
+        mid = (nodes[t][0] + nodes[t + 1][0]) // 2
+        d = pc.distance(mid)
+        nodes.insert(t + 1, (mid, d, pc.overlap_value(mid, d)))
+        stale = stale + 1 if d > best - refine_tolerance(best) else 0
+        if d == 0.0:
+            break
+    return float(min(bounds()))
+
+
+def refine_tolerance(clearance: float) -> float:
+    """How close (mm) the minimum is refined: ``ABS_TOL_MM``, or 0.1 % of a clearance
+    over 10 mm."""
+    return max(ABS_TOL_MM, 1e-3 * clearance)
+
+
+def _merge(ranges: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """Sorted, overlapping or touching runs of fine nodes merged."""
+    out: list[tuple[int, int]] = []
+    for lo, hi in sorted(ranges):
+        if out and lo <= out[-1][1] + 1:
+            out[-1] = (out[-1][0], max(out[-1][1], hi))
+        else:
+            out.append((lo, hi))
+    return out
+
+
+def _colliding_result(pc: _Pair, ranges: list[tuple[int, int]]) -> PairResult:
+    """The verdict on a colliding pair: its runs, and the overlap at up to three phases."""
+    g = pc.grid
+    runs = _merge(list(ranges) + [(i, i) for i in pc.hits])
+    sample = sorted({(lo + hi) // 2 for lo, hi in sorted(runs, key=lambda r: (r[0] - r[1], r[0]))[:3]})
+    sample = [i if i in pc.hits or pc.colliding(i) else runs[0][0] for i in sample]
+    pen = [(narrow.penetration(pc.a, pc.b, *pc.mats(i), pc.q), i) for i in sorted(set(sample))]
+    (vol, depth, centre), worst = max(pen, key=lambda t: (t[0][0], -t[1]))
+    if pc.contained and vol == 0.0:
+        depth = 0.0
+    phase_ranges = [(float(g.fine[lo]), float(g.fine[hi])) for lo, hi in runs]
+    if pc.pair.period_deg:
+        # the relative motion repeats each period: so do its collisions
+        end = float(g.fine[-1])
+        shifted = []
+        for m in range(1, int(math.ceil((end - g.fine[0]) / pc.pair.period_deg)) + 1):
+            off = m * pc.pair.period_deg
+            shifted += [(lo + off, min(hi + off, end)) for lo, hi in phase_ranges if lo + off <= end]
+        phase_ranges = sorted(phase_ranges + shifted)
+    return PairResult(pc.pair.a, pc.pair.b, pc.pair.kind, -depth, float(g.fine[worst]), True,
+                      pc.contained, phase_ranges, vol, None, pc.q, pc.evaluated(),
+                      tuple(map(float, centre)))
 
 
 def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
     """The ``interference`` block of report.json."""
     step = float(np.min(np.diff(phases_deg))) if len(phases_deg) > 1 else 0.0
+    total = Queries()
+    for r in results:
+        total.add(r.queries)
+    certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
+    guarantee = (f"Guarantee: between the phases checked no part can move further than the clearance "
+                 f"it had there, so no pair reported clear comes closer at any phase than its certified "
+                 f"minimum, at most {tolerance_statement()} below its reported clearance, and every "
+                 f"collision is reported, its ends located to {FINE_DEG:g} deg.")
     return {
         "collides": any(r.collides for r in results),
         "min_clearance_mm": min((r.min_clearance_mm for r in results), default=math.inf),
         "step_deg": step,
         "phases": int(len(phases_deg)),
         "pairs": [r.as_dict() for r in results],
-        "stats": {"distance_queries": int(sum(r.distance_queries for r in results)),
-                  "clearance_tolerance": f"{ABS_TOL_MM} mm"},
+        "stats": {"queries": total.as_dict(),
+                  "phases_evaluated": int(sum(r.phases_evaluated for r in results)),
+                  "certified_tolerance": tolerance_statement(),
+                  "refined_to_mm": ABS_TOL_MM,
+                  "fine_step_deg": FINE_DEG,
+                  "certified_min_clearance_mm": min(certified, default=math.inf),
+                  "all_clear_pairs_certified": all(c >= 0.0 for c in certified),
+                  "guarantee": guarantee},
     }
 
 
@@ -428,15 +650,17 @@ def clearance_curves(assembly: Assembly, results: list[PairResult], phases_deg: 
             kinds.add(kind)
             ranked.append(r)
     names = {n for r in ranked for n in (r.a, r.b)}
-    bodies = {p.name: _body(p) for p in assembly.parts if p.name in names}
-    poses = assembly.motion(np.asarray(phases_deg, dtype=float))
+    bodies = _bodies(assembly, names)
+    ph = np.asarray(phases_deg, dtype=float)
+    poses = assembly.motion(ph)
     mats = {n: poses[n].matrices() for n in bodies}
+    q = Queries()
     out = {}
     for r in ranked:
         a, b = bodies[r.a], bodies[r.b]
-        hit = set(np.round(r.colliding_phases_deg, 9))
-        d = np.array([0.0 if round(float(p), 9) in hit or _collide(a, b, mats[r.a][i], mats[r.b][i])
-                      else _distance(a, b, mats[r.a][i], mats[r.b][i])
-                      for i, p in enumerate(phases_deg)])
-        out[(r.a, r.b)] = (np.asarray(phases_deg, dtype=float), d)
+        d = np.array([0.0 if any(lo <= p <= hi for lo, hi in r.colliding_ranges_deg)
+                      or narrow.collide(a, b, mats[r.a][i], mats[r.b][i], q)
+                      else narrow.distance(a, b, mats[r.a][i], mats[r.b][i], q)
+                      for i, p in enumerate(ph)])
+        out[(r.a, r.b)] = (ph, d)
     return out

@@ -69,8 +69,9 @@ class PairSpec:
         common axis, so checked for overlap at every phase and measured once.
     period_deg: the relative motion repeats after this phase (a gear mesh: one tooth),
         so the gap is measured over one period; overlap is still checked at every phase.
-    window_deg: (start, end) phases, deg, outside which the pair is not checked (a
-        planted plug exists only after planting); None for the whole cycle.
+    window_deg: (start, end) phases, deg: the pair is checked from start up to, not at,
+        end (a planted plug exists only after planting; a block is held until it is let go
+        at end); (p, p) checks phase p alone; None for the whole cycle.
     """
 
     a: str

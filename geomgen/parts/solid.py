@@ -112,19 +112,6 @@ def cylinder_x(radius: float, x0: float, x1: float, tol: float, *, z: float = 0.
     return cylinder_z(radius, x0, x1, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z))
 
 
-def inflated_plate(part: Part, delta: float) -> Part | None:
-    """The plate part grown by ``delta`` mm all round: its tessellated profile offset with
-    mitred corners (which holds the round offset) and its thickness grown by delta on each
-    face.  Anything that misses it is more than delta from the part.  None for parts that
-    are not plates."""
-    if part.profile is None or part.thickness <= 0 or part.tol <= 0 or delta <= 0:
-        return None
-    cs = cross_section(part.profile, part.tol).offset(delta, m3d.JoinType.Miter, 2.0)
-    solid = m3d.Manifold.extrude(cs, part.thickness + 2.0 * delta).translate((0.0, 0.0, -delta))
-    return part_from_manifold(part.name + "+", solid, profile=None, thickness=0.0,
-                              color=part.color, kind=part.kind)
-
-
 def to_manifold(part: Part) -> m3d.Manifold:
     """The part's mesh back as a manifold3d solid (for booleans on placed parts)."""
     mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),

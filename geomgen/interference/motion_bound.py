@@ -1,0 +1,138 @@
+"""How far any point of one part can move against another between two phases.
+
+Pure numpy on poses sampled on a fine phase grid; nothing here queries FCL.
+
+Every part turns about its own z axis and translates (``Poses``), so the motion of
+part a seen from part b is planar: a turn phi(t) = theta_a - theta_b and a
+translation of a's frame.  A point p of a lies within rho of a's bounding centre o, so
+its displacement in b's frame from t0 to t1 is at most
+
+    |o(t1) - o(t0)| + rho * |phi(t1) - phi(t0)|
+
+(the translation of the centre plus the turn of the offset).  The distance between the
+two parts can shrink by no more than that.  Seen from a, the points of b give a second
+bound; the smaller of the two holds.  Summed over the segments of the fine grid, with
+each segment's chord raised to the largest of it and its two neighbours (a chord is
+shorter than the arc it spans, and a turn reversing inside a segment shows in its
+neighbours' chords) plus a relative margin, the cumulative sum S gives
+
+    dist(t) >= dist(t_i) - (S[j] - S[i])   for every t in [t_i, t_j].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from geomgen.mechanisms.assembly import Poses
+
+ARC_MARGIN = 1e-3
+"""Least relative allowance for the arc of a fine segment beyond its chord.  An arc that
+turns by alpha over a segment exceeds its chord by about alpha^2 / 24 of it; the margin
+used is the larger of this and alpha_max^2 / 12, alpha_max measured between successive
+chords of the centre's path."""
+
+
+def bounding_circle(vertices: np.ndarray) -> tuple[np.ndarray, float]:
+    """Centre (2,) of the x-y box of ``vertices`` (n, 3) and the largest x-y distance of a
+    vertex from it (mm): every vertex lies within that radius of the centre."""
+    v = np.asarray(vertices, dtype=float)
+    if v.ndim != 2 or v.shape[1] != 3 or len(v) == 0:
+        raise ValueError("vertices must be a non-empty (n, 3) array")
+    c = (v[:, :2].min(axis=0) + v[:, :2].max(axis=0)) / 2.0
+    return c, float(np.max(np.hypot(v[:, 0] - c[0], v[:, 1] - c[1])))
+
+
+def _chords(pa: Poses, pb: Poses, centre: np.ndarray, rho: float) -> np.ndarray:
+    """(n - 1,) displacement bound of the points of a, seen from b, over each segment,
+    with the arc margin."""
+    ta, tb = np.radians(pa.rotate_z), np.radians(pb.rotate_z)
+    ca, sa = np.cos(ta), np.sin(ta)
+    # a's bounding centre in the machine frame, then in b's frame
+    wx = ca * centre[0] - sa * centre[1] + pa.translate[:, 0] - pb.translate[:, 0]
+    wy = sa * centre[0] + ca * centre[1] + pa.translate[:, 1] - pb.translate[:, 1]
+    wz = pa.translate[:, 2] - pb.translate[:, 2]
+    cb, sb = np.cos(tb), np.sin(tb)
+    ox, oy = cb * wx + sb * wy, -sb * wx + cb * wy
+    turn = np.diff(ta - tb)
+    turn = np.abs((turn + np.pi) % (2.0 * np.pi) - np.pi)
+    step = np.column_stack([np.diff(ox), np.diff(oy), np.diff(wz)])
+    length = np.linalg.norm(step, axis=1)
+    return (length + rho * turn) * (1.0 + arc_margin(step, length))
+
+
+def arc_margin(step: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """(m,) relative margin of each segment's arc beyond its chord, from the turning
+    between it and its neighbours (chords ``step`` (m, 3) of lengths (m,)); at least
+    ``ARC_MARGIN``, alpha^2 / 12 for a turn alpha at either end."""
+    m = len(length)
+    alpha = np.zeros(m + 1)                   # turn at each inner node
+    if m > 1:
+        ok = (length[:-1] > 1e-9) & (length[1:] > 1e-9)
+        safe = np.maximum(length, 1e-300)[:, None]
+        u, w = step[:-1] / safe[:-1], step[1:] / safe[1:]
+        cos = np.clip(np.einsum("ij,ij->i", u, w), -1.0, 1.0)
+        alpha[1:-1] = np.where(ok, np.arccos(cos), 0.0)
+    return np.maximum(ARC_MARGIN, np.maximum(alpha[:-1], alpha[1:]) ** 2 / 12.0)
+
+
+def chords(p: Poses, frame: Poses, circle: tuple[np.ndarray, float]) -> np.ndarray:
+    """(n - 1,) bound, mm, on how far any point of a part moves within each segment of the
+    phase grid, seen from ``frame`` (another part's poses, or a fixed frame).
+
+    Args:
+        p, frame: poses at the same n >= 2 phases.
+        circle: the part's ``bounding_circle`` in its own frame.
+    """
+    n = len(p.rotate_z)
+    if n < 2 or len(frame.rotate_z) != n:
+        raise ValueError("the part and the frame need poses at the same n >= 2 phases")
+    return widen(_chords(p, frame, *circle))
+
+
+def widen(c: np.ndarray) -> np.ndarray:
+    """Each segment's bound raised to the largest of it and its neighbours (a turn that
+    reverses inside a segment shows in its neighbours' chords)."""
+    if len(c) < 2:
+        return c
+    padded = np.concatenate([c[:1], c, c[-1:]])
+    return np.maximum(np.maximum(padded[:-2], padded[1:-1]), padded[2:])
+
+
+def segment_bounds(pa: Poses, pb: Poses, circle_a: tuple[np.ndarray, float],
+                   circle_b: tuple[np.ndarray, float], *,
+                   frames: tuple[tuple[np.ndarray, np.ndarray], ...] = ()) -> np.ndarray:
+    """(n - 1,) bound, mm, on how much the distance of parts a and b can shrink within
+    each segment of the phase grid the poses were sampled on.
+
+    The smallest of: a's points seen from b, b's seen from a, and for each frame F in
+    ``frames`` (given as the two parts' ``chords`` seen from F) their sum: each bounds
+    the change of the distance, so the smallest does.
+
+    Args:
+        pa, pb: the two parts' poses at the same n >= 2 phases.
+        circle_a, circle_b: each part's ``bounding_circle`` in its own frame.
+        frames: (chords of a, chords of b) seen from other frames, each (n - 1,).
+    """
+    c = np.minimum(chords(pa, pb, circle_a), chords(pb, pa, circle_b))
+    for ca, cb in frames:
+        c = np.minimum(c, ca + cb)
+    return c
+
+
+def cumulative(bounds: np.ndarray) -> np.ndarray:
+    """(n,) running sum S of segment bounds (n - 1,), S[0] = 0: the displacement bound
+    between nodes i < j is S[j] - S[i]."""
+    return np.concatenate([[0.0], np.cumsum(bounds)])
+
+
+def furthest_node(S: np.ndarray, i: int, allowance: float, last: int) -> int:
+    """The furthest node j in (i, last] with S[j] - S[i] <= allowance (mm), at least i + 1.
+
+    Args:
+        S: cumulative bounds (n,).  i: the node just checked.  allowance: how far the
+        parts may move before the next check.  last: the final node of the walk.
+    """
+    if i >= last:
+        raise ValueError("the walk is already at its last node")
+    j = int(np.searchsorted(S, S[i] + allowance, side="right")) - 1
+    return min(max(j, i + 1), last)
