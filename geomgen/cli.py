@@ -90,7 +90,8 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("params", type=Path, metavar="PARAMS.toml", help="parameter file")
         p.add_argument("--out", type=Path, metavar="DIR", help="output folder (default out/<file stem>)")
         p.add_argument("--step", type=_step, metavar="DEG", default=None,
-                       help="phase step of the interference sweep, deg (default: output.sweep_step)")
+                       help="sampling step of the interference sweep, deg (default: output.sweep_step); "
+                            "the certified walk checks between samples as the parts' speeds require")
         p.add_argument("-q", "--quiet", action="store_true", help="no progress on the terminal")
         p.add_argument("--force", action="store_true",
                        help="write into a non-empty folder geomgen did not write (its files are kept)")

@@ -26,10 +26,8 @@ import numpy as np
 from geomgen.mechanisms.assembly import Poses
 
 ARC_MARGIN = 1e-3
-"""Least relative allowance for the arc of a fine segment beyond its chord.  An arc that
-turns by alpha over a segment exceeds its chord by about alpha^2 / 24 of it; the margin
-used is the larger of this and alpha_max^2 / 12, alpha_max measured between successive
-chords of the centre's path."""
+"""Least relative allowance for the arc of a fine segment beyond its chord (see
+``arc_margin``, which raises it where the path turns between successive chords)."""
 
 
 def bounding_circle(vertices: np.ndarray) -> tuple[np.ndarray, float]:
@@ -48,31 +46,35 @@ def _chords(pa: Poses, pb: Poses, centre: np.ndarray, rho: float) -> np.ndarray:
     ta, tb = np.radians(pa.rotate_z), np.radians(pb.rotate_z)
     ca, sa = np.cos(ta), np.sin(ta)
     # a's bounding centre in the machine frame, then in b's frame
-    wx = ca * centre[0] - sa * centre[1] + pa.translate[:, 0] - pb.translate[:, 0]
-    wy = sa * centre[0] + ca * centre[1] + pa.translate[:, 1] - pb.translate[:, 1]
-    wz = pa.translate[:, 2] - pb.translate[:, 2]
+    wx = ca * centre[0] - sa * centre[1] + (pa.translate[:, 0] - pb.translate[:, 0])
+    wy = sa * centre[0] + ca * centre[1] + (pa.translate[:, 1] - pb.translate[:, 1])
     cb, sb = np.cos(tb), np.sin(tb)
-    ox, oy = cb * wx + sb * wy, -sb * wx + cb * wy
+    dx = np.diff(cb * wx + sb * wy)
+    dy = np.diff(cb * wy - sb * wx)
+    dz = np.diff(pa.translate[:, 2] - pb.translate[:, 2])
     turn = np.diff(ta - tb)
     turn = np.abs((turn + np.pi) % (2.0 * np.pi) - np.pi)
-    step = np.column_stack([np.diff(ox), np.diff(oy), np.diff(wz)])
-    length = np.linalg.norm(step, axis=1)
-    return (length + rho * turn) * (1.0 + arc_margin(step, length))
+    length = np.sqrt(dx * dx + dy * dy + dz * dz)
+    return (length + rho * turn) * (1.0 + arc_margin(dx, dy, dz, length))
 
 
-def arc_margin(step: np.ndarray, length: np.ndarray) -> np.ndarray:
+def arc_margin(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray, length: np.ndarray) -> np.ndarray:
     """(m,) relative margin of each segment's arc beyond its chord, from the turning
-    between it and its neighbours (chords ``step`` (m, 3) of lengths (m,)); at least
-    ``ARC_MARGIN``, alpha^2 / 12 for a turn alpha at either end."""
+    between it and its neighbours (chords (dx, dy, dz), each (m,), of lengths (m,)).
+
+    An arc turning by alpha exceeds its chord by about alpha^2 / 24 of it; the margin is
+    twice that, from alpha^2 <= (pi^2 / 2)(1 - cos alpha) on [0, pi], and at least
+    ``ARC_MARGIN``.
+    """
     m = len(length)
-    alpha = np.zeros(m + 1)                   # turn at each inner node
+    one_minus_cos = np.zeros(m + 1)           # at each inner node
     if m > 1:
-        ok = (length[:-1] > 1e-9) & (length[1:] > 1e-9)
-        safe = np.maximum(length, 1e-300)[:, None]
-        u, w = step[:-1] / safe[:-1], step[1:] / safe[1:]
-        cos = np.clip(np.einsum("ij,ij->i", u, w), -1.0, 1.0)
-        alpha[1:-1] = np.where(ok, np.arccos(cos), 0.0)
-    return np.maximum(ARC_MARGIN, np.maximum(alpha[:-1], alpha[1:]) ** 2 / 12.0)
+        den = length[:-1] * length[1:]
+        dot = dx[:-1] * dx[1:] + dy[:-1] * dy[1:] + dz[:-1] * dz[1:]
+        ok = den > 1e-18
+        one_minus_cos[1:-1] = np.where(ok, 1.0 - dot / np.where(ok, den, 1.0), 0.0)
+    worst = np.maximum(one_minus_cos[:-1], one_minus_cos[1:])
+    return np.maximum(ARC_MARGIN, np.pi ** 2 / 24.0 * worst)
 
 
 def chords(p: Poses, frame: Poses, circle: tuple[np.ndarray, float]) -> np.ndarray:

@@ -19,33 +19,42 @@ from geomgen.parts.solid import Part, to_manifold
 
 @dataclass
 class Queries:
-    """Counts of the queries a sweep ran, by kind, and the seconds spent inside FCL.
+    """Counts of the queries a sweep ran, by kind, and the seconds spent inside them.
 
     Attributes:
         distance: ``fcl.distance`` calls.  collide: ``fcl.collide`` calls.
+        planar_distance, planar_overlap: the same answered in 2D against a plate (shapely).
         containment: point-in-mesh tests (FCL sees surfaces only).
         overlap: manifold3d intersections (penetration volume and depth).
         bound: cheap box lower bounds evaluated at single phases during a walk.
-        fcl_seconds: wall time inside ``fcl.distance`` and ``fcl.collide``.
+        narrow_seconds: wall time inside the FCL and shapely calls.
     """
 
     distance: int = 0
     collide: int = 0
+    planar_distance: int = 0
+    planar_overlap: int = 0
     containment: int = 0
     overlap: int = 0
     bound: int = 0
-    fcl_seconds: float = 0.0
+    narrow_seconds: float = 0.0
+
+    KINDS = ("distance", "collide", "planar_distance", "planar_overlap", "containment", "overlap", "bound")
 
     def add(self, other: "Queries") -> None:
         """Add another tally into this one."""
-        for k in ("distance", "collide", "containment", "overlap", "bound"):
+        for k in self.KINDS:
             setattr(self, k, getattr(self, k) + getattr(other, k))
-        self.fcl_seconds += other.fcl_seconds
+        self.narrow_seconds += other.narrow_seconds
+
+    @property
+    def narrow(self) -> int:
+        """Narrow-phase queries: distances and contact tests, by FCL or in 2D."""
+        return self.distance + self.collide + self.planar_distance + self.planar_overlap
 
     def as_dict(self) -> dict[str, int]:
         """The counts (no timing: report files stay byte-identical run to run)."""
-        return {"distance": self.distance, "collide": self.collide, "containment": self.containment,
-                "overlap": self.overlap, "bound": self.bound}
+        return {k: getattr(self, k) for k in self.KINDS}
 
 
 @dataclass
@@ -107,7 +116,7 @@ def distance(a: Body, b: Body, ma: np.ndarray, mb: np.ndarray, q: Queries) -> fl
     b.obj.setTransform(transform(mb))
     t0 = time.perf_counter()
     d = float(fcl.distance(a.obj, b.obj, fcl.DistanceRequest(), fcl.DistanceResult()))
-    q.fcl_seconds += time.perf_counter() - t0
+    q.narrow_seconds += time.perf_counter() - t0
     q.distance += 1
     return max(d, 0.0)       # convex pairs report a negative depth when overlapping
 
@@ -118,7 +127,7 @@ def collide(a: Body, b: Body, ma: np.ndarray, mb: np.ndarray, q: Queries) -> boo
     b.obj.setTransform(transform(mb))
     t0 = time.perf_counter()
     hit = fcl.collide(a.obj, b.obj, fcl.CollisionRequest(), fcl.CollisionResult()) > 0
-    q.fcl_seconds += time.perf_counter() - t0
+    q.narrow_seconds += time.perf_counter() - t0
     q.collide += 1
     return hit
 

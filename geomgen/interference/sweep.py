@@ -30,7 +30,7 @@ from typing import Callable
 import fcl
 import numpy as np
 
-from geomgen.interference import narrow
+from geomgen.interference import narrow, planar
 from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
 from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
 from geomgen.interference.narrow import Body, Queries
@@ -167,6 +167,15 @@ class _Grid:
     frames: list[Poses]           # fixed and turning-in-place frames to bound motion in
     circles: dict[str, tuple[np.ndarray, float]]      # each part's bounding circle
     _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
+    _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
+
+    def prism_pair(self, a: Body, b: Body, dz: float):
+        """The 2D set-up of two parts at height offset dz (``planar.prism_pair``), once per
+        pair of meshes and offset."""
+        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9))
+        if key not in self._prisms:
+            self._prisms[key] = planar.prism_pair(a.part, b.part, dz)
+        return self._prisms[key]
 
     def chords(self, name: str, frame: int) -> np.ndarray:
         """(N - 1,) motion bound of part ``name``'s points per fine segment, seen from
@@ -210,6 +219,8 @@ def _grid(assembly: Assembly, names: set[str], phases: np.ndarray, bodies: dict[
 
 
 MAX_FRAMES = 6
+BLOCK = 1
+"""Fine nodes whose box bounds are computed together."""
 
 
 def _frames(poses: dict[str, Poses], n: int) -> list[Poses]:
@@ -296,7 +307,9 @@ class _Pair:
         self.z_split = bool((gap > 0.0).any())
         self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
         self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
-        self.coarse_overlap_bound: np.ndarray | None = None
+        self._blocks: dict[tuple[int, bool], np.ndarray] = {}
+        self.prism = None if self.moving_z else grid.prism_pair(self.a, self.b, float(dz[0]))
+        self.flat_misses = 0
 
     def evaluated(self) -> int:
         """Distinct fine nodes where a narrow-phase query ran."""
@@ -310,11 +323,23 @@ class _Pair:
         g = self.grid
         if i % g.k == 0 and i // g.k < len(g.phases):
             return float(self.coarse_bound[i // g.k])
-        self.q.bound += 1
-        ma, mb = self.mats(i)
-        ba = world_boxes(self.a.corners, ma[None])
-        bb = world_boxes(self.b.corners, mb[None])
-        return float(lower_bound(ba, bb, self.a.rings, self.b.rings, ma[None], mb[None])[0])
+        return self._block(i, None)
+
+    def _block(self, i: int, mask: np.ndarray | None) -> float:
+        """Box bound at fine node i, computed for a block of nodes at a time (the walk goes
+        forward); over the slab pairs in ``mask`` only, if given."""
+        key = (i // BLOCK, mask is not None)
+        if key not in self._blocks:
+            g = self.grid
+            lo = key[0] * BLOCK
+            hi = min(lo + BLOCK, len(g.fine))
+            pa, pb = (g.poses[n] for n in (self.pair.a, self.pair.b))
+            ma = pose_matrices(pa.translate[lo:hi], pa.rotate_z[lo:hi])
+            mb = pose_matrices(pb.translate[lo:hi], pb.rotate_z[lo:hi])
+            self.q.bound += hi - lo
+            self._blocks[key] = lower_bound(world_boxes(self.a.corners, ma), world_boxes(self.b.corners, mb),
+                                            self.a.rings, self.b.rings, ma, mb, mask=mask)
+        return float(self._blocks[key][i % BLOCK])
 
     def _inside(self, i: int) -> bool:
         ma, mb = self.mats(i)
@@ -331,12 +356,23 @@ class _Pair:
         if self.bound(i) == 0.0:
             self.queried.add(i)
             ma, mb = self.mats(i)
-            hit = narrow.collide(self.a, self.b, ma, mb, self.q)
-            if not hit and self._inside(i):
-                self.contained = hit = True
-            elif hit and not self.contained and ((self.b.convex and narrow.holds(self.b, self.a, mb, ma, self.q))
-                                                 or (self.a.convex and narrow.holds(self.a, self.b, ma, mb, self.q))):
-                self.contained = True
+            flat = None
+            if self.prism is not None:
+                flat, secs = planar.overlaps(self.prism, ma, mb)
+                self.q.planar_overlap += 1
+                self.q.narrow_seconds += secs
+            if flat is not None:
+                hit = flat
+                if hit and planar.holds(self.prism, ma, mb):
+                    self.contained = True
+            else:
+                hit = narrow.collide(self.a, self.b, ma, mb, self.q)
+                if not hit and self._inside(i):
+                    self.contained = hit = True
+                elif hit and not self.contained and (
+                        (self.b.convex and narrow.holds(self.b, self.a, mb, ma, self.q))
+                        or (self.a.convex and narrow.holds(self.a, self.b, ma, mb, self.q))):
+                    self.contained = True
         self.contact[i] = hit
         if hit:
             self.hits.add(i)
@@ -357,10 +393,22 @@ class _Pair:
             return 0.0
         ma, mb = self.mats(i)
         self.queried.add(i)
-        d = narrow.distance(self.a, self.b, ma, mb, self.q)
-        if d == 0.0 or (containment and i not in self.contact and self._holds(i)):
-            if self.colliding(i):                 # meeting surfaces, or one inside the other
-                return 0.0
+        d = None
+        if self.prism is not None:
+            d, secs = planar.distance(self.prism, ma, mb)
+            self.q.planar_distance += 1
+            self.q.narrow_seconds += secs
+            if d is not None and d == 0.0 and self.colliding(i):
+                return 0.0                         # in 2D, containment shows as overlap too
+        if d is None:
+            if self.prism is not None:
+                self.flat_misses += 1
+                if self.flat_misses >= 3:          # the rest of the part is the nearer: FCL
+                    self.prism = None
+            d = narrow.distance(self.a, self.b, ma, mb, self.q)
+            if d == 0.0 or (containment and i not in self.contact and self._holds(i)):
+                if self.colliding(i):              # meeting surfaces, or one inside the other
+                    return 0.0
         self.exact[i] = d
         return d
 
@@ -385,19 +433,7 @@ class _Pair:
             return self.bound(i)
         if self.overlap_z is None:
             return math.inf
-        g = self.grid
-        if i % g.k == 0 and i // g.k < len(g.phases):
-            if self.coarse_overlap_bound is None:
-                self.coarse_overlap_bound = lower_bound(
-                    g.boxes[self.pair.a], g.boxes[self.pair.b], self.a.rings, self.b.rings,
-                    g.mats[self.pair.a], g.mats[self.pair.b], mask=self.overlap_z)
-            return float(self.coarse_overlap_bound[i // g.k])
-        self.q.bound += 1
-        ma, mb = self.mats(i)
-        ba = world_boxes(self.a.corners, ma[None])
-        bb = world_boxes(self.b.corners, mb[None])
-        return float(lower_bound(ba, bb, self.a.rings, self.b.rings, ma[None], mb[None],
-                                 mask=self.overlap_z)[0])
+        return self._block(i, self.overlap_z)
 
 
 def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:

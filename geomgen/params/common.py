@@ -42,4 +42,4 @@ class OutputSettings(Table):
     kerf: float = Field(0.0, ge=0.0, le=2.0,
                         description="laser kerf width; DXF outlines grow and holes shrink by kerf/2, mm")
     sweep_step: float = Field(1.0, ge=0.01, le=30.0,
-                              description="phase step of the interference sweep, deg")
+                              description="sampling step of the interference sweep, deg")

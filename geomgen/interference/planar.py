@@ -1,0 +1,135 @@
+"""Exact distance between a part and a z-prism, computed in 2D.
+
+Every part turns about z and keeps its height, so against a plate (a profile extruded
+along z) the distance of the part's slice inside the plate's z range is the 2D distance
+between that slice's outline seen along z and the plate's section: the nearest points
+can always be taken at the same height.  The rest of the part, above or below the
+plate, is no nearer than its own outline's 2D distance.  When that is no less than the
+slice's, the 2D figure is the 3D distance; otherwise the caller asks FCL.  A shapely
+distance between outlines of about a thousand vertices costs ~0.2 ms, against 1-9 ms
+for FCL on long parallel meshes (a needle manifold along its hopper, two gear faces).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import manifold3d as m3d
+import numpy as np
+import shapely
+from shapely import affinity
+
+from geomgen.parts.solid import Part, to_manifold
+
+
+def outline(solid: m3d.Manifold) -> shapely.Geometry:
+    """The outline (x-y, mm) of a solid seen along z, as one shapely geometry."""
+    rings = [np.asarray(r, dtype=float) for r in solid.project().to_polygons()]
+    rings = [r for r in rings if len(r) >= 3]
+    if not rings:
+        return shapely.Polygon()
+    # rings nest properly (outer, hole, island ...): even-odd fill is a symmetric difference
+    polys = sorted((shapely.Polygon(r) for r in rings), key=lambda p: -p.area)
+    out = polys[0]
+    for p in polys[1:]:
+        out = shapely.symmetric_difference(out, p)
+    return out
+
+
+def _slices(part: Part, z0: float, z1: float) -> tuple[shapely.Geometry | None, shapely.Geometry | None]:
+    """Outlines of the part's slice with z0 <= z <= z1 (its frame) and of the rest."""
+    solid = to_manifold(part)
+    lo, hi = float(part.vertices[:, 2].min()), float(part.vertices[:, 2].max())
+    if hi <= z0 or lo >= z1:
+        return None, outline(solid)
+    inside = solid.trim_by_plane((0.0, 0.0, 1.0), z0).trim_by_plane((0.0, 0.0, -1.0), -z1)
+    rest = []
+    if lo < z0:
+        rest.append(solid.trim_by_plane((0.0, 0.0, -1.0), -z0))
+    if hi > z1:
+        rest.append(solid.trim_by_plane((0.0, 0.0, 1.0), z1))
+    rest_outline = None
+    if rest:
+        rest_outline = shapely.union_all([outline(r) for r in rest if not r.is_empty()])
+    return (outline(inside) if not inside.is_empty() else None), rest_outline
+
+
+def is_prism(part: Part) -> bool:
+    """Whether the part is a plate: its profile extruded along +z from 0 to its thickness."""
+    if part.profile is None or part.thickness <= 0:
+        return False
+    z = part.vertices[:, 2]
+    return bool(np.all((np.abs(z) < 1e-9) | (np.abs(z - part.thickness) < 1e-9)))
+
+
+@dataclass
+class PrismPair:
+    """A part a against a prism b, both in their own frames.
+
+    Attributes:
+        swapped: a is the pair's second part (the prism is the first).
+        inside: outline of a's slice within b's z range (a's frame), or None.
+        rest: outline of the rest of a, or None when a lies within b's z range or that
+            outline lies within ``inside`` (then it is never the nearer).
+        section: b's section (b's frame), prepared for repeated queries.
+    """
+
+    swapped: bool
+    inside: shapely.Geometry
+    rest: shapely.Geometry | None
+    section: shapely.Geometry
+
+
+def prism_pair(a: Part, b: Part, dz: float) -> PrismPair | None:
+    """The 2D set-up for parts a and b at a fixed height offset dz = z_a - z_b (mm), with
+    whichever is a plate as the prism; None when neither is, or they do not share a height."""
+    for part, prism, offset, swapped in ((a, b, dz, False), (b, a, -dz, True)):
+        if not is_prism(prism):
+            continue
+        inside, rest = _slices(part, -offset, prism.thickness - offset)
+        if inside is None or inside.is_empty:
+            continue
+        section = outline(to_manifold(prism))
+        shapely.prepare(section)
+        if rest is not None and shapely.difference(rest, shapely.buffer(inside, 1e-6)).is_empty:
+            rest = None         # its outline lies within the slice's: never nearer in 2D
+        return PrismPair(swapped, inside, rest, section)
+    return None
+
+
+def _placed(pp: PrismPair, geom: shapely.Geometry, ma: np.ndarray, mb: np.ndarray) -> shapely.Geometry:
+    """``geom`` (in the non-prism part's frame) placed in the prism's frame."""
+    mp, mo = (ma, mb) if pp.swapped else (mb, ma)
+    rel = np.linalg.inv(mp) @ mo
+    return affinity.affine_transform(geom, [rel[0, 0], rel[0, 1], rel[1, 0], rel[1, 1], rel[0, 3], rel[1, 3]])
+
+
+def distance(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[float | None, float]:
+    """(distance in mm, or None when the rest of the part may be nearer; seconds spent).
+
+    Args:
+        pp: the set-up.  ma, mb: the pair's two 4x4 placements, in the pair's order.
+    """
+    t0 = time.perf_counter()
+    d = float(shapely.distance(_placed(pp, pp.inside, ma, mb), pp.section))
+    if pp.rest is not None and not pp.rest.is_empty:
+        if float(shapely.distance(_placed(pp, pp.rest, ma, mb), pp.section)) < d:
+            return None, time.perf_counter() - t0
+    return d, time.perf_counter() - t0
+
+
+def holds(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> bool:
+    """Whether the other part's slice lies wholly inside the prism's section (an overlap
+    with no surfaces crossing inside the prism's height)."""
+    return bool(shapely.contains(pp.section, _placed(pp, pp.inside, ma, mb)))
+
+
+def overlaps(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[bool | None, float]:
+    """(whether the parts overlap or touch, or None when the rest of the part might; seconds)."""
+    t0 = time.perf_counter()
+    hit = bool(shapely.intersects(_placed(pp, pp.inside, ma, mb), pp.section))
+    if not hit and pp.rest is not None and not pp.rest.is_empty:
+        if shapely.intersects(_placed(pp, pp.rest, ma, mb), pp.section):
+            return None, time.perf_counter() - t0
+    return hit, time.perf_counter() - t0
