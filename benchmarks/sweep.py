@@ -120,7 +120,7 @@ def main() -> None:
         print(f"  sweep wall time        {wall:.2f} s = {wall / max(q.narrow_seconds, 1e-9):.2f} x its raw query time "
               f"({q.narrow_seconds:.2f} s)   target <= 1.2;  fixed sweep {fwall:.2f} s "
               f"(= {fwall / max(wall, 1e-9):.1f} x certified)")
-        print(f"  generate end to end    {e2e:.2f} s   target <= 2 s")
+        print(f"  generate end to end    {e2e:.2f} s   target <= 2 s", flush=True)
     print("\n| template | pairs | queries certified | fixed 0.1 deg | ratio | max clearance diff (mm) "
           "| sweep / raw FCL | generate (s) |")
     print("|---|---|---|---|---|---|---|---|")

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Callable
 
 from geomgen.export import folder
-from geomgen.export.dxf import KerfError, write_dxf
+from geomgen.export.dxf import KerfError, kerf_offset, write_dxf
 import numpy as np
 
 from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_pickup_path,
@@ -101,6 +101,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         raise exc.with_file(name) from None
     step = float(step_deg if step_deg is not None else params.output.sweep_step)
     _check_effort(assembly, step, name)
+    if "dxf" in formats and not report_only:
+        _check_kerf(assembly, params, name)       # before the sweep: it is refused either way
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
@@ -138,6 +140,18 @@ def _check_effort(assembly: Assembly, step: float, name: str) -> None:
             f"({checks:,} pair-phases, about {checks * 2e-4 / 3600:.1f} h or more); refused",
             key="output.sweep_step", allowed=f">= {assembly.cycle_deg * len(assembly.pairs) / MAX_SWEEP_CHECKS:.3g} deg",
             file=name)
+
+
+def _check_kerf(assembly: Assembly, params: Params, name: str) -> None:
+    """Refuse a kerf that closes a contour or a hole of a part cut from plate."""
+    if params.output.kerf <= 0:
+        return
+    for part in assembly.parts:
+        if part.dxf:
+            try:
+                kerf_offset(part.profile, params.output.kerf, params.output.tolerance)
+            except KerfError as exc:
+                raise ParamError(str(exc), key="output.kerf", file=name) from None
 
 
 def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) -> dict:
@@ -208,8 +222,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         draw(tmp / name)
         record(name, "plot", "")
         images.append((title, name))
-    curve_step = max(5.0, float(phases[1] - phases[0]) if len(phases) > 1 else 5.0)
-    curves = clearance_curves(assembly, results, np.arange(0.0, assembly.cycle_deg, curve_step))
+    curves = clearance_curves(results)
     if curves:
         plot_clearances(curves, tmp / "clearance.png")
         record("clearance.png", "plot", "")

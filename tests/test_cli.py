@@ -105,9 +105,9 @@ def test_foreign_folder_is_not_replaced(tmp_path):
 
 def test_rerun_replaces_own_files_and_keeps_the_users(tmp_path):
     out = tmp_path / "o"
-    assert geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--out", str(out), "-q").returncode == 1
+    assert geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "-q").returncode == 1
     (out / "stale.stl").write_text("x")                      # not geomgen's: kept
-    r = geomgen("generate", str(TEMPLATES / "seedmeter.toml"), "--out", str(out), "--formats", "usd", "-q")
+    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "--formats", "usd", "-q")
     assert r.returncode == 1
     assert r.stdout == ""
     assert (out / "stale.stl").read_text() == "x"

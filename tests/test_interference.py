@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from geomgen.interference.motion_bound import bounding_circle, cumulative, segment_bounds
-from geomgen.interference.sweep import certified_floor, sweep
+from geomgen.interference.sweep import REFINE_BUDGET, certified_floor, sweep
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold
 import manifold3d as m3d
@@ -76,8 +76,8 @@ def test_a_part_wholly_inside_another_is_caught():
 def test_far_parts_cost_no_distance_queries_beyond_the_first():
     asm = _two_tubes(lambda p: 500.0 + 0.0 * p)
     (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
-    # one to measure, a few to refine the bound the tube's own spin leaves
-    assert r.distance_queries <= 16
+    # one to measure, and the refinement's budget at most: the tube's spin loosens the bound
+    assert r.distance_queries <= 1 + REFINE_BUDGET
     assert r.min_clearance_mm == pytest.approx(480.0, abs=0.01)
     assert certified_floor(r.min_clearance_mm) <= r.certified_min_mm <= r.min_clearance_mm
 
@@ -193,3 +193,21 @@ def _fcl_distance(bodies, mats, i):
     for n, o in bodies.items():
         o.setTransform(fcl.Transform(mats[n][i][:3, :3], mats[n][i][:3, 3]))
     return fcl.distance(bodies["a"], bodies["b"], fcl.DistanceRequest(), fcl.DistanceResult())
+
+
+def test_the_report_carries_the_certificate(seedmeter_out, seedmeter_report):
+    inter = seedmeter_report["interference"]
+    st = inter["stats"]
+    assert set(st["queries"]) >= {"distance", "collide", "planar_distance", "planar_overlap", "containment"}
+    assert st["phases_evaluated"] > inter["phases"]          # the walk checks between samples
+    assert st["certified_tolerance"] == "0.01 mm + 0.5 x clearance"
+    assert st["all_clear_pairs_certified"] is True
+    for p in inter["pairs"]:
+        if p["collides"] or p["kind"] == "joint":
+            assert "certified_min_clearance_mm" not in p
+            continue
+        # never more than the stated tolerance below the reported clearance, never above it
+        c, m = p["certified_min_clearance_mm"], p["min_clearance_mm"]
+        assert certified_floor(m) - 1e-9 <= c <= m + 1e-9, (p["a"], p["b"])
+    md = (seedmeter_out / "report.md").read_text()
+    assert st["guarantee"] in md and md.count("Guarantee:") == 1

@@ -44,7 +44,8 @@ def test_planar_distance_is_the_mesh_distance(seed):
         d, _ = planar.distance(pp, ma, mb)
         hit, _ = planar.overlaps(pp, ma, mb)
         if narrow.collide(a, b, ma, mb, q) or narrow.inside(a, b, ma, mb, q):
-            assert hit and d == 0.0
+            # outlines cross, or the slice lies inside the section (the tube through the plate)
+            assert hit and (d == 0.0 or planar.holds(pp, ma, mb))
             continue
         assert not hit
         assert d == pytest.approx(narrow.distance(a, b, ma, mb, q), abs=1e-6)

@@ -118,10 +118,11 @@ def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
 
 
 def plot_clearances(curves: dict, path: Path) -> None:
-    """Clearance against phase for each pair in ``curves`` ({(a, b): (phases, mm)}), to ``path``."""
+    """Clearance against phase for each pair in ``curves`` ({(a, b): (phases, mm)}), to
+    ``path``: the sweep's measured phases, one dot each."""
     fig, ax = plt.subplots(figsize=(10, 5))
     for (a, b), (ph, d) in curves.items():
-        ax.plot(ph, d, lw=1.0, label=f"{a} / {b}")
+        ax.plot(ph, d, lw=0.8, marker=".", ms=2.0, label=f"{a} / {b}")
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set_xlabel("phase (deg)")
     ax.set_ylabel("clearance (mm)")

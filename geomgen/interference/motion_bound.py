@@ -44,11 +44,10 @@ def _chords(pa: Poses, pb: Poses, centre: np.ndarray, rho: float) -> np.ndarray:
     """(n - 1,) displacement bound of the points of a, seen from b, over each segment,
     with the arc margin."""
     ta, tb = np.radians(pa.rotate_z), np.radians(pb.rotate_z)
-    ca, sa = np.cos(ta), np.sin(ta)
+    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
     # a's bounding centre in the machine frame, then in b's frame
     wx = ca * centre[0] - sa * centre[1] + (pa.translate[:, 0] - pb.translate[:, 0])
     wy = sa * centre[0] + ca * centre[1] + (pa.translate[:, 1] - pb.translate[:, 1])
-    cb, sb = np.cos(tb), np.sin(tb)
     dx = np.diff(cb * wx + sb * wy)
     dy = np.diff(cb * wy - sb * wx)
     dz = np.diff(pa.translate[:, 2] - pb.translate[:, 2])

@@ -72,13 +72,27 @@ class PrismPair:
         inside: outline of a's slice within b's z range (a's frame), or None.
         rest: outline of the rest of a, or None when a lies within b's z range or that
             outline lies within ``inside`` (then it is never the nearer).
-        section: b's section (b's frame), prepared for repeated queries.
+        section: b's section (b's frame).
     """
 
     swapped: bool
     inside: shapely.Geometry
     rest: shapely.Geometry | None
     section: shapely.Geometry
+
+    @property
+    def inside_edges(self) -> shapely.Geometry:
+        """The boundary of ``inside`` (computed once)."""
+        if "_ie" not in self.__dict__:
+            self.__dict__["_ie"] = self.inside.boundary
+        return self.__dict__["_ie"]
+
+    @property
+    def section_edges(self) -> shapely.Geometry:
+        """The boundary of ``section`` (computed once)."""
+        if "_se" not in self.__dict__:
+            self.__dict__["_se"] = self.section.boundary
+        return self.__dict__["_se"]
 
 
 def prism_pair(a: Part, b: Part, dz: float) -> PrismPair | None:
@@ -91,7 +105,6 @@ def prism_pair(a: Part, b: Part, dz: float) -> PrismPair | None:
         if inside is None or inside.is_empty:
             continue
         section = outline(to_manifold(prism))
-        shapely.prepare(section)
         if rest is not None and shapely.difference(rest, shapely.buffer(inside, 1e-6)).is_empty:
             rest = None         # its outline lies within the slice's: never nearer in 2D
         return PrismPair(swapped, inside, rest, section)
@@ -106,13 +119,17 @@ def _placed(pp: PrismPair, geom: shapely.Geometry, ma: np.ndarray, mb: np.ndarra
 
 
 def distance(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[float | None, float]:
-    """(distance in mm, or None when the rest of the part may be nearer; seconds spent).
+    """(distance in mm between the parts' surfaces, or None when the rest of the part may be
+    nearer; seconds spent).  0 where the outlines cross; not 0 for a part wholly inside
+    the prism (see ``overlaps``).
 
     Args:
         pp: the set-up.  ma, mb: the pair's two 4x4 placements, in the pair's order.
     """
     t0 = time.perf_counter()
-    d = float(shapely.distance(_placed(pp, pp.inside, ma, mb), pp.section))
+    # between outlines' boundaries: GEOS skips its overlap test, and an overlap that crosses
+    # no boundary (one inside the other) is found by ``overlaps`` where the caller needs it
+    d = float(shapely.distance(_placed(pp, pp.inside_edges, ma, mb), pp.section_edges))
     if pp.rest is not None and not pp.rest.is_empty:
         if float(shapely.distance(_placed(pp, pp.rest, ma, mb), pp.section)) < d:
             return None, time.perf_counter() - t0

@@ -49,7 +49,12 @@ FINE_DEG = 0.01
 REFINE_BUDGET = 24
 """Distance queries a pair may spend refining its minimum after the walk."""
 REFINE_STALE = 6
-"""Refinement stops after this many queries in a row that found nothing lower."""
+"""Refinement away from the best stops after this many queries in a row that found
+nothing lower."""
+COVER = 8
+"""After the walk, every COVER-th sampling phase is measured unless its box bound rules it out."""
+SCAN_BUDGET = 48
+"""Sampling phases a pair may measure, nearest by box bound first, after the walk."""
 
 
 def certified_floor(clearance: float) -> float:
@@ -93,6 +98,7 @@ class PairResult:
         queries: the narrow-phase queries spent on the pair.
         phases_evaluated: distinct phases where a narrow-phase query ran.
         point: centre of the intersection at the worst phase (colliding pairs), mm.
+        samples: the phases (deg) and clearances (mm, 0 where colliding) the sweep measured.
     """
 
     a: str
@@ -108,6 +114,7 @@ class PairResult:
     queries: Queries = field(default_factory=Queries)
     phases_evaluated: int = 0
     point: tuple[float, float, float] | None = None
+    samples: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     @property
     def distance_queries(self) -> int:
@@ -308,7 +315,11 @@ class _Pair:
         self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
         self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
         self._blocks: dict[tuple[int, bool], np.ndarray] = {}
-        self.prism = None if self.moving_z else grid.prism_pair(self.a, self.b, float(dz[0]))
+        # in 2D where that is the quicker way (measured, benchmarks/sweep.py): a part that is
+        # not a plate against a plate (FCL is slow on long parallel meshes), and gear teeth
+        # in mesh; two plates apart otherwise go to FCL (GEOS is slow on a gear in a ring)
+        flat = pair.kind == "mesh" or planar.is_prism(self.a.part) != planar.is_prism(self.b.part)
+        self.prism = grid.prism_pair(self.a, self.b, float(dz[0])) if flat and not self.moving_z else None
         self.flat_misses = 0
 
     def evaluated(self) -> int:
@@ -398,8 +409,8 @@ class _Pair:
             d, secs = planar.distance(self.prism, ma, mb)
             self.q.planar_distance += 1
             self.q.narrow_seconds += secs
-            if d is not None and d == 0.0 and self.colliding(i):
-                return 0.0                         # in 2D, containment shows as overlap too
+            if d is not None and (d == 0.0 or containment) and self.colliding(i):
+                return 0.0                         # crossing outlines, or one inside the other
         if d is None:
             if self.prism is not None:
                 self.flat_misses += 1
@@ -438,6 +449,13 @@ class _Pair:
 
 def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:
     pc = _Pair(pair, bodies, grid)
+    result = _verdict(pair, pc, grid)
+    nodes = sorted(pc.exact)
+    result.samples = (grid.fine[nodes], np.array([pc.exact[i] for i in nodes]))
+    return result
+
+
+def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
     k, n = grid.k, len(grid.phases)
     if pair.kind == "joint":
         # a turn about the common axis, bore and shaft round: the same state all round
@@ -557,50 +575,93 @@ def _certified(pc: _Pair, u: Node, v: Node, moved: float) -> float:
 
 
 def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
-    """Branch and bound: halve the interval with the weakest bound, while it lies more than
-    ``refine_tolerance`` below the smallest clearance measured, up to ``REFINE_BUDGET``
-    distance queries or ``REFINE_STALE`` in a row that find nothing lower (a minimum
-    between checks is found and measured to that tolerance).
+    """Find and measure the smallest clearance between the walk's checks.
+
+    First every ``COVER``-th sampling phase, then the sampling phases in the intervals with
+    the weakest certificate (up to ``SCAN_BUDGET``), each unless its box bound rules out
+    beating the best clearance measured; then, around the best, the intervals whose
+    certified bound lies more than ``refine_tolerance`` below it are halved (up to
+    ``REFINE_BUDGET`` distance queries), and elsewhere the weakest ones, until
+    ``REFINE_STALE`` in a row find nothing lower.
 
     Returns:
         The certified minimum over the walk (mm): the smallest interval bound.
     """
+    g = pc.grid
     known = {n[0]: n for n in walked}
     lo, hi = min(known), max(known)
-    for i, d in pc.exact.items():             # the coarse pass's distances too
-        if lo <= i <= hi and (i not in known or known[i][1] < d):
-            known[i] = (i, d, pc.overlap_value(i, d))
-    nodes = sorted(known.values())
+
+    def merged() -> list[Node]:
+        for i, d in pc.exact.items():         # every distance measured joins the nodes
+            if lo <= i <= hi and (i not in known or known[i][1] < d):
+                known[i] = (i, d, pc.overlap_value(i, d))
+        return sorted(known.values())
+
+    nodes = merged()
     if len(nodes) == 1:
         return float(max(nodes[0][1], min(pc.z_floor, nodes[0][2])))
 
     def bounds() -> list[float]:
         return [_certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0]) for u, v in zip(nodes[:-1], nodes[1:])]
 
+    # every COVER-th sampling phase the box bound cannot rule out, nearest first: a far
+    # pair's walk takes long steps, and its minimum may lie between them
+    best = min(pc.exact.values())
+    cover = sorted((pc.bound(i), i) for i in range(lo - lo % (COVER * g.k), hi + 1, COVER * g.k)
+                   if lo <= i and i not in pc.exact)
+    for weakest, i in cover:
+        if weakest >= best - refine_tolerance(best):
+            break
+        best = min(best, pc.distance(i, containment=False))
+    nodes = merged()
+    # then the sampling phases where the certificate is weakest (and the box bound allows better)
+    b, at = bounds(), [n[0] for n in nodes]
+    scan = []
+    for i in range(lo - lo % g.k + (g.k if lo % g.k else 0), hi + 1, g.k):
+        if i not in pc.exact:
+            t = min(max(int(np.searchsorted(at, i)) - 1, 0), len(b) - 1)
+            scan.append((max(pc.bound(i), b[t]), i))
+    for weakest, i in sorted(scan)[:SCAN_BUDGET]:
+        if weakest >= best - refine_tolerance(best):
+            break
+        best = min(best, pc.distance(i, containment=False))
+    nodes = merged()
+
+    def bound_of(t: int) -> float:
+        u, v = nodes[t], nodes[t + 1]
+        return _certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0])
+
+    b = bounds()
     stale = 0
     for _ in range(REFINE_BUDGET):
         best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
-        if stale >= REFINE_STALE:
-            break                                # the bound is loose, not the minimum low
-        b = bounds()
-        open_ = [t for t, x in enumerate(b) if x < best - refine_tolerance(best)
+        tol = refine_tolerance(best)
+        at = next(t for t, n in enumerate(nodes) if pc.exact.get(n[0]) == best)
+        local = [t for t in (at - 1, at) if 0 <= t < len(b) and b[t] < best - tol
                  and nodes[t + 1][0] - nodes[t][0] > 1]
-        if not open_:
-            break
-        t = min(open_, key=lambda t: (b[t], t))         # branch and bound: the weakest first
+        if local:                                # beside the best: halve the weaker side
+            t = min(local, key=lambda t: (b[t], t))
+        else:
+            if stale >= REFINE_STALE:
+                break                            # elsewhere the bound is loose, not the minimum low
+            open_ = [t for t, x in enumerate(b) if x < best - tol and nodes[t + 1][0] - nodes[t][0] > 1]
+            if not open_:
+                break
+            t = min(open_, key=lambda t: (b[t], t))     # branch and bound: the weakest first
         mid = (nodes[t][0] + nodes[t + 1][0]) // 2
-        d = pc.distance(mid)
+        d = pc.distance(mid, containment=False)
         nodes.insert(t + 1, (mid, d, pc.overlap_value(mid, d)))
-        stale = stale + 1 if d > best - refine_tolerance(best) else 0
+        b[t:t + 1] = [bound_of(t), bound_of(t + 1)]
+        if not local:
+            stale = stale + 1 if d > best - tol else 0
         if d == 0.0:
             break
-    return float(min(bounds()))
+    return float(min(b))
 
 
 def refine_tolerance(clearance: float) -> float:
-    """How close (mm) the minimum is refined: ``ABS_TOL_MM``, or 0.1 % of a clearance
-    over 10 mm."""
-    return max(ABS_TOL_MM, 1e-3 * clearance)
+    """How close (mm) the minimum of a pair with this clearance is refined."""
+    return ABS_TOL_MM if math.isfinite(clearance) else 0.0
 
 
 def _merge(ranges: list[tuple[int, int]]) -> list[tuple[int, int]]:
@@ -671,32 +732,20 @@ def _family(name: str) -> str:
     return name.rsplit("/", 1)[-1].rstrip("0123456789").rstrip("_")
 
 
-def clearance_curves(assembly: Assembly, results: list[PairResult], phases_deg: np.ndarray, *,
-                     count: int = 8) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
-    """Exact clearance against phase for the closest pair of each of the ``count`` closest
-    kinds of pair (for the report's plots).
+def clearance_curves(results: list[PairResult], *, count: int = 8
+                     ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
+    """Measured clearance against phase for the closest pair of each of the ``count``
+    closest kinds of pair (for the report's plots): the sweep's own checks, dense where
+    the parts are close, no new queries.
 
     Returns:
-        {(a, b): (phases (m,), clearances (m,))}; a colliding phase has clearance 0.
+        {(a, b): (phases (m,) deg, clearances (m,) mm)}; a colliding phase has clearance 0.
     """
     ranked, kinds = [], set()
-    for r in sorted((r for r in results if r.kind != "joint"), key=lambda r: r.min_clearance_mm):
+    for r in sorted((r for r in results if r.kind != "joint" and r.samples is not None),
+                    key=lambda r: r.min_clearance_mm):
         kind = tuple(_family(n) for n in (r.a, r.b))      # one curve per kind of pair
         if kind not in kinds and len(ranked) < count:
             kinds.add(kind)
             ranked.append(r)
-    names = {n for r in ranked for n in (r.a, r.b)}
-    bodies = _bodies(assembly, names)
-    ph = np.asarray(phases_deg, dtype=float)
-    poses = assembly.motion(ph)
-    mats = {n: poses[n].matrices() for n in bodies}
-    q = Queries()
-    out = {}
-    for r in ranked:
-        a, b = bodies[r.a], bodies[r.b]
-        d = np.array([0.0 if any(lo <= p <= hi for lo, hi in r.colliding_ranges_deg)
-                      or narrow.collide(a, b, mats[r.a][i], mats[r.b][i], q)
-                      else narrow.distance(a, b, mats[r.a][i], mats[r.b][i], q)
-                      for i, p in enumerate(ph)])
-        out[(r.a, r.b)] = (ph, d)
-    return out
+    return {(r.a, r.b): r.samples for r in ranked}

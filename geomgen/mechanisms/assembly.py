@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Callable
 
 import numpy as np
@@ -33,6 +34,12 @@ class Poses:
 
     translate: np.ndarray
     rotate_z: np.ndarray
+
+    @cached_property
+    def cos_sin(self) -> tuple[np.ndarray, np.ndarray]:
+        """(cos, sin) of the turns, each (n,), computed once."""
+        a = np.radians(self.rotate_z)
+        return np.cos(a), np.sin(a)
 
     def matrices(self) -> np.ndarray:
         """(n, 4, 4) column-vector transforms."""
