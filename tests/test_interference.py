@@ -211,3 +211,11 @@ def test_the_report_carries_the_certificate(seedmeter_out, seedmeter_report):
         assert certified_floor(m) - 1e-9 <= c <= m + 1e-9, (p["a"], p["b"])
     md = (seedmeter_out / "report.md").read_text()
     assert st["guarantee"] in md and md.count("Guarantee:") == 1
+
+
+def test_pairs_in_the_same_relative_motion_share_one_verdict(seedmeter_report):
+    # both sides' gear trains turn alike: the right side's mesh is the left side's, computed once
+    pairs = {(p["a"], p["b"]): p for p in seedmeter_report["interference"]["pairs"]}
+    left, right = pairs[("left/sun_gear", "left/planet_gear_1")], pairs[("right/sun_gear", "right/planet_gear_1")]
+    assert {k: v for k, v in left.items() if k not in ("a", "b")} == {k: v for k, v in right.items()
+                                                                      if k not in ("a", "b")}

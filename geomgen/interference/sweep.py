@@ -1,30 +1,35 @@
 """The certified interference sweep: every checked pair over the whole cycle.
 
-For each pair the sweep first samples the user's phase grid (``output.sweep_step``):
-slab-box lower bounds for all phases at once, ``fcl.collide`` only where a bound is
-zero, and a branch-and-bound for the smallest distance.  Then it walks the cycle by
-conservative advancement on a fine grid (``FINE_DEG``): at each checked phase it knows
-a lower bound ``d`` on the pair's distance (a box bound when that suffices, else an FCL
-distance), and the next phase it checks is the furthest one the parts cannot reach in
-between: the motion bound ``S`` (``motion_bound``) of any point of one part against the
-other stays within ``d - target``.  ``target`` is the pair's certified floor: zero for a
-colliding pair (so no further collision hides between checks), else the smallest
-clearance found less the stated tolerance ``ABS_TOL_MM + CERTIFIED_FRACTION *
-clearance``.  Between two checked phases the two-sided bound ``(d_i + d_j - D) / 2``
-is the certified minimum; where it falls below the smallest clearance by more than
-``ABS_TOL_MM``, the interval is halved (up to ``REFINE_BUDGET`` distance queries per
-pair), so the minimum is refined to 0.01 mm.
+Each pair is walked by conservative advancement on a fine phase grid (``FINE_DEG``).
+At a checked phase the walk knows a lower bound d on the pair's distance: a slab-box
+bound when that is enough to step one sampling step (``output.sweep_step``), else an
+exact query (FCL, or in 2D against a plate, ``planar``).  The next phase it checks is
+the furthest one the parts cannot reach in between: ``motion_bound`` bounds how far any
+point of one part moves against the other, from the poses, and the step may use up d.
+Between two checks with bounds d_i, d_j and motion bound D the distance is at least
+(d_i + d_j - D) / 2 >= d_j / 2: the pair's certified minimum, never below half its
+measured clearance less ``ABS_TOL_MM``.  A contact stops the walk's advance: its run is
+crossed a sampling step at a time and its ends found to the fine step, so no collision
+hides between checks.  Slab pairs apart in z never come closer than their z gap (the
+motion is planar), so they do not slow the walk.
 
-FCL does not see a part wholly inside another: that is tested with a point-in-mesh
-query wherever one box holds the other.  A colliding pair gets its intersection volume
-from manifold3d at up to three of its colliding phases, and a depth estimate (the
-intersection's thinnest extent).
+After the walk, the smallest clearance is searched for between the checks: every
+``COVER``-th sampling phase, then those in the weakest certified intervals, unless the
+box bound rules them out, then a branch and bound on the intervals beside the best until
+it is measured to ``ABS_TOL_MM``.
+
+FCL does not see a part wholly inside another: the walk tests that where it starts
+(one box holding the other), and moving continuously a part cannot get inside another
+without its surface crossing the other's.  A colliding pair gets its intersection
+volume from manifold3d at up to three of its colliding phases, and a depth estimate
+(the intersection's thinnest extent).
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable
 
 import fcl
@@ -269,11 +274,33 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     bodies = _bodies(assembly, names)
     grid = _grid(assembly, names, phases, bodies)
     results = []
+    done: dict[bytes, PairResult] = {}
     for k, pair in enumerate(assembly.pairs, start=1):
-        results.append(_sweep_pair(pair, bodies, grid))
+        key = _motion_key(pair, bodies, grid)
+        twin = done.get(key)
+        if twin is not None and not twin.collides:
+            # the same two meshes in the same relative motion: the same distance at every
+            # phase, so the same verdict and certificate (its queries were spent once)
+            results.append(replace(twin, a=pair.a, b=pair.b, queries=Queries(), phases_evaluated=0))
+        else:
+            results.append(_sweep_pair(pair, bodies, grid))
+            done.setdefault(key, results[-1])
         if k % 5 == 0 or k == len(assembly.pairs):
             progress(f"interference {k}/{len(assembly.pairs)} pairs")
     return results
+
+
+def _motion_key(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> bytes:
+    """A fingerprint of what decides a pair's distance at every phase: its two meshes,
+    kind, period and window, and the pose of a in b's frame at every fine phase."""
+    pa, pb = grid.poses[pair.a], grid.poses[pair.b]
+    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
+    d = pa.translate - pb.translate
+    rel = np.column_stack([cb * d[:, 0] + sb * d[:, 1], cb * d[:, 1] - sb * d[:, 0], d[:, 2],
+                           ca * cb + sa * sb, sa * cb - ca * sb])      # offset; cos, sin of the turn
+    head = repr((id(bodies[pair.a].part.vertices), id(bodies[pair.b].part.vertices), pair.kind,
+                 pair.period_deg, pair.window_deg)).encode()
+    return hashlib.sha256(head + np.round(rel, 7).tobytes()).digest()
 
 
 def _walk_range(pair: PairSpec, grid: _Grid) -> tuple[int, int]:
@@ -708,7 +735,7 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
     certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
     guarantee = (f"Guarantee: between the phases checked no part can move further than the clearance "
                  f"it had there, so no pair reported clear comes closer at any phase than its certified "
-                 f"minimum, at most {tolerance_statement()} below its reported clearance, and every "
+                 f"minimum (at most {tolerance_statement()} below its reported clearance), and every "
                  f"collision is reported, its ends located to {FINE_DEG:g} deg.")
     return {
         "collides": any(r.collides for r in results),
