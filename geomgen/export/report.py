@@ -158,7 +158,10 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
                 f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). The sweep sampled every "
                 f"{inter['step_deg']:g} deg ({inter['phases']} phases), then advanced pair by pair as far as "
                 f"the parts' computed speeds allow, {st['phases_evaluated']} checked phases in all "
-                f"({st['queries']['distance']} distance and {st['queries']['collide']} contact queries).",
+                f"({st['queries']['distance'] + st['queries']['planar_distance']} distance and "
+                f"{st['queries']['collide'] + st['queries']['planar_overlap']} contact queries, "
+                f"{st['queries']['planar_distance'] + st['queries']['planar_overlap']} of them in 2D "
+                f"against a plate).",
                 "", st["guarantee"], "",
                 "| a | b | kind | min clearance (mm) | certified min (mm) | at phase (deg) | collides |",
                 "|---|---|---|---|---|---|---|"]

@@ -59,7 +59,7 @@ nothing lower."""
 COVER = 8
 """After the walk, every COVER-th sampling phase is measured unless its box bound rules it out."""
 SCAN_BUDGET = 48
-"""Sampling phases a pair may measure, nearest by box bound first, after the walk."""
+"""Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
 
 def certified_floor(clearance: float) -> float:
@@ -123,8 +123,8 @@ class PairResult:
 
     @property
     def distance_queries(self) -> int:
-        """Narrow-phase distance queries spent on the pair."""
-        return self.queries.distance
+        """Distance queries spent on the pair (by FCL or in 2D)."""
+        return self.queries.distance + self.queries.planar_distance
 
     def as_dict(self) -> dict:
         """The report.json entry."""
