@@ -206,10 +206,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                 continue
             progress(f"DXF {part.name}")
             rel = f"dxf/{safe_name(part.name)}.dxf"
-            try:
-                write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)
-            except KerfError as exc:
-                raise ParamError(str(exc), key="output.kerf") from None
+            write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)   # kerf checked in run
             record(rel, "dxf", part.name)
     if "usd" in formats:
         progress("USD stage")

@@ -157,8 +157,7 @@ def _bodies(assembly: Assembly, names: set[str]) -> dict[str, Body]:
             if key not in shared:
                 shared[key] = _body(p)
             s = shared[key]
-            out[p.name] = Body(p, s.geom, fcl.CollisionObject(s.geom, fcl.Transform()), s.corners,
-                               s.rings, s.convex, s.circle)
+            out[p.name] = replace(s, part=p, obj=fcl.CollisionObject(s.geom, fcl.Transform()))
     return out
 
 
@@ -231,8 +230,7 @@ def _grid(assembly: Assembly, names: set[str], phases: np.ndarray, bodies: dict[
 
 
 MAX_FRAMES = 6
-BLOCK = 1
-"""Fine nodes whose box bounds are computed together."""
+"""Frames, the fixed one included, that motion bounds are taken in."""
 
 
 def _frames(poses: dict[str, Poses], n: int) -> list[Poses]:
@@ -341,7 +339,8 @@ class _Pair:
         self.z_split = bool((gap > 0.0).any())
         self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
         self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
-        self._blocks: dict[tuple[int, bool], np.ndarray] = {}
+        self._nodes: dict[int, tuple] = {}     # fine node -> transforms and slab world boxes
+        self._bounds: dict[tuple[int, bool], float] = {}
         # in 2D where that is the quicker way (measured, benchmarks/sweep.py): a part that is
         # not a plate against a plate (FCL is slow on long parallel meshes), and gear teeth
         # in mesh; two plates apart otherwise go to FCL (GEOS is slow on a gear in a ring)
@@ -356,33 +355,38 @@ class _Pair:
     def mats(self, i: int) -> tuple[np.ndarray, np.ndarray]:
         return self.grid.matrix(self.pair.a, i), self.grid.matrix(self.pair.b, i)
 
+    def _node(self, i: int) -> tuple[np.ndarray, np.ndarray, tuple, tuple]:
+        """(ma, mb, boxes of a, boxes of b) at fine node i, computed once."""
+        if i not in self._nodes:
+            ma, mb = self.mats(i)
+            self._nodes[i] = (ma, mb, world_boxes(self.a.corners, ma[None]), world_boxes(self.b.corners, mb[None]))
+        return self._nodes[i]
+
     def bound(self, i: int) -> float:
         """Box lower bound on the distance at fine node i, mm."""
         g = self.grid
         if i % g.k == 0 and i // g.k < len(g.phases):
             return float(self.coarse_bound[i // g.k])
-        return self._block(i, None)
+        return self._node_bound(i, None)
 
-    def _block(self, i: int, mask: np.ndarray | None) -> float:
-        """Box bound at fine node i, computed for a block of nodes at a time (the walk goes
-        forward); over the slab pairs in ``mask`` only, if given."""
-        key = (i // BLOCK, mask is not None)
-        if key not in self._blocks:
-            g = self.grid
-            lo = key[0] * BLOCK
-            hi = min(lo + BLOCK, len(g.fine))
-            pa, pb = (g.poses[n] for n in (self.pair.a, self.pair.b))
-            ma = pose_matrices(pa.translate[lo:hi], pa.rotate_z[lo:hi])
-            mb = pose_matrices(pb.translate[lo:hi], pb.rotate_z[lo:hi])
-            self.q.bound += hi - lo
-            self._blocks[key] = lower_bound(world_boxes(self.a.corners, ma), world_boxes(self.b.corners, mb),
-                                            self.a.rings, self.b.rings, ma, mb, mask=mask)
-        return float(self._blocks[key][i % BLOCK])
+    def _node_bound(self, i: int, mask: np.ndarray | None) -> float:
+        """Box bound at fine node i, over the slab pairs in ``mask`` only if given; cached."""
+        key = (i, mask is not None)
+        if key not in self._bounds:
+            self.q.bound += 1
+            ma, mb, ba, bb = self._node(i)
+            self._bounds[key] = float(lower_bound(ba, bb, self.a.rings, self.b.rings, ma[None], mb[None],
+                                                  mask=mask)[0])
+        return self._bounds[key]
+
+    def _holds(self, i: int) -> bool:
+        """Whether one part's box holds the other's at fine node i (containment possible)."""
+        _, _, ba, bb = self._node(i)
+        return boxes_hold(ba, bb, 0) or boxes_hold(bb, ba, 0)
 
     def _inside(self, i: int) -> bool:
-        ma, mb = self.mats(i)
-        ba = world_boxes(self.a.corners, ma[None])
-        bb = world_boxes(self.b.corners, mb[None])
+        """Whether one part lies inside the other at fine node i (where one box holds the other)."""
+        ma, mb, ba, bb = self._node(i)
         return ((boxes_hold(ba, bb, 0) and narrow.inside(self.a, self.b, ma, mb, self.q)) or
                 (boxes_hold(bb, ba, 0) and narrow.inside(self.b, self.a, mb, ma, self.q)))
 
@@ -450,13 +454,6 @@ class _Pair:
         self.exact[i] = d
         return d
 
-    def _holds(self, i: int) -> bool:
-        """Whether one part's box holds the other's at fine node i (containment possible)."""
-        ma, mb = self.mats(i)
-        ba = world_boxes(self.a.corners, ma[None])
-        bb = world_boxes(self.b.corners, mb[None])
-        return boxes_hold(ba, bb, 0) or boxes_hold(bb, ba, 0)
-
     def overlap_value(self, i: int, d: float) -> float:
         """Lower bound (mm) on the distance of the slab pairs that overlap in z at node i,
         given a lower bound ``d`` on the whole distance there (inf: no such pairs)."""
@@ -471,7 +468,7 @@ class _Pair:
             return self.bound(i)
         if self.overlap_z is None:
             return math.inf
-        return self._block(i, self.overlap_z)
+        return self._node_bound(i, self.overlap_z)
 
 
 def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:
@@ -628,18 +625,18 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
     if len(nodes) == 1:
         return float(max(nodes[0][1], min(pc.z_floor, nodes[0][2])))
 
+    def bound_of(t: int) -> float:
+        """Certified bound over the interval from node t to node t + 1."""
+        u, v = nodes[t], nodes[t + 1]
+        return _certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0])
+
     def bounds() -> list[float]:
-        return [_certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0]) for u, v in zip(nodes[:-1], nodes[1:])]
+        return [bound_of(t) for t in range(len(nodes) - 1)]
 
     # every COVER-th sampling phase the box bound cannot rule out, nearest first: a far
     # pair's walk takes long steps, and its minimum may lie between them
-    best = min(pc.exact.values())
-    cover = sorted((pc.bound(i), i) for i in range(lo - lo % (COVER * g.k), hi + 1, COVER * g.k)
-                   if lo <= i and i not in pc.exact)
-    for weakest, i in cover:
-        if weakest >= best - refine_tolerance(best):
-            break
-        best = min(best, pc.distance(i, containment=False))
+    _measure(pc, [(pc.bound(i), i) for i in range(lo - lo % (COVER * g.k), hi + 1, COVER * g.k)
+                  if lo <= i and i not in pc.exact])
     nodes = merged()
     # then the sampling phases where the certificate is weakest (and the box bound allows better)
     b, at = bounds(), [n[0] for n in nodes]
@@ -648,15 +645,8 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
         if i not in pc.exact:
             t = min(max(int(np.searchsorted(at, i)) - 1, 0), len(b) - 1)
             scan.append((max(pc.bound(i), b[t]), i))
-    for weakest, i in sorted(scan)[:SCAN_BUDGET]:
-        if weakest >= best - refine_tolerance(best):
-            break
-        best = min(best, pc.distance(i, containment=False))
+    _measure(pc, scan, SCAN_BUDGET)
     nodes = merged()
-
-    def bound_of(t: int) -> float:
-        u, v = nodes[t], nodes[t + 1]
-        return _certified(pc, u, v, S[v[0] - w0] - S[u[0] - w0])
 
     b = bounds()
     stale = 0
@@ -684,6 +674,16 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
         if d == 0.0:
             break
     return float(min(b))
+
+
+def _measure(pc: _Pair, candidates: list[tuple[float, int]], limit: int | None = None) -> None:
+    """Measure the distance at candidate nodes, (lower bound, node) weakest first, up to
+    ``limit`` of them, until a bound rules out beating the best clearance measured."""
+    best = min(pc.exact.values())
+    for weakest, i in sorted(candidates)[:limit]:
+        if weakest >= best - refine_tolerance(best):
+            break
+        best = min(best, pc.distance(i, containment=False))
 
 
 def refine_tolerance(clearance: float) -> float:
