@@ -26,6 +26,7 @@ from geomgen.kinematics.fourbar import FourBar, closure_residual, grashof, publi
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
+from geomgen.parts.shape import Box, Prism, Shape, transformed, translated
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.shapes import polygon_contours
@@ -90,6 +91,14 @@ def _solid(name: str, m: m3d.Manifold, color, kind: str) -> Part:
     return part_from_manifold(name, m, profile=None, thickness=0.0, color=color, kind=kind)
 
 
+def _box_part(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float], color, kind: str,
+              catalogue: str = "") -> Part:
+    """A box-shaped part (mm) with its exact shape; ``catalogue`` for a bought one."""
+    part = part_from_manifold(name, _box(lo, hi), profile=None, thickness=0.0, color=color, kind=kind,
+                              shape=Shape((Box(lo, hi),)))
+    return replace(part, catalogue=catalogue)
+
+
 def _link(name: str, length: float, width: float, bores: list[tuple[float, float]], bore_d: float,
           thickness: float, z0: float, tol: float, color) -> Part:
     """A link plate along local -y (arm) or +x, with round ends and pin bores."""
@@ -100,7 +109,8 @@ def _link(name: str, length: float, width: float, bores: list[tuple[float, float
     part = extrude_plate(name, prof, thickness, tol=tol, color=color, kind="link")
     v = part.vertices.copy()
     v[:, 2] += z0
-    return replace(part, vertices=v)
+    shape = None if part.shape is None else translated(part.shape, (0.0, 0.0, z0))
+    return replace(part, vertices=v, shape=shape)
 
 
 def build(p: PickupParams) -> Assembly:
@@ -140,10 +150,13 @@ def build(p: PickupParams) -> Assembly:
 
     # end effector, local frame at E with the arm along -y
     w = ef.plate_width
-    cyl2 = _solid("cylinder_II", _box((-15.0, -60.0, zc - 15.0), (15.0, 0.0, zc + 15.0)), EFFECTOR_COLOR, "envelope")
+    cyl2 = _box_part("cylinder_II", (-15.0, -60.0, zc - 15.0), (15.0, 0.0, zc + 15.0), EFFECTOR_COLOR, "envelope",
+                     catalogue=f"guide cylinder (cylinder II), stroke {ef.drop_stroke:g} mm, envelope 30 x 60 x 30 mm")
     bx, by, bz = ef.body
-    finger = _solid("finger_cylinder", _box((-bx / 2, -60.0 - by, zc - bz / 2), (bx / 2, -60.0, zc + bz / 2)),
-                    EFFECTOR_COLOR, "envelope")
+    finger = _box_part("finger_cylinder", (-bx / 2, -60.0 - by, zc - bz / 2), (bx / 2, -60.0, zc + bz / 2),
+                       EFFECTOR_COLOR, "envelope",
+                       catalogue=f"parallel finger cylinder, SMC MHZ2-20 class, bore {ef.bore:g} mm, "
+                                 f"envelope {bx:g} x {by:g} x {bz:g} mm")
     y_tip = -60.0 - by - ef.plate_length
     plates = {}
     # a clamp plate is cut flat: its profile lies in (u, v) = (along the arm from the tip, across
@@ -160,13 +173,17 @@ def build(p: PickupParams) -> Assembly:
         x = v[:, 2] if sgn > 0 else -v[:, 2]
         stood = np.column_stack([x, y_tip + v[:, 0], zc + v[:, 1]])
         faces = flat.faces if sgn > 0 else flat.faces[:, ::-1]
+        # the same placement without a mirror: the plate spans -t..0 in its own z on the left
+        stand = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, y_tip], [0.0, 1.0, 0.0, zc], [0.0, 0.0, 0.0, 1.0]])
+        z0 = 0.0 if sgn > 0 else -ef.plate_thickness
+        shape = transformed(Shape((Prism(plate_prof, z0, ef.plate_thickness),)), stand)
         plates[f"clamp_plate_{side}"] = replace(flat, name=f"clamp_plate_{side}",
                                                 vertices=np.ascontiguousarray(stood),
-                                                faces=np.ascontiguousarray(faces))
+                                                faces=np.ascontiguousarray(faces), shape=shape)
         # the soft pad on the plate's inner face, over the block's height and a little more
         lo = (-ef.pad if sgn > 0 else 0.0, y_tip, zc - w / 2)
         hi = (0.0 if sgn > 0 else ef.pad, y_tip + bl.edge + 5.0, zc + w / 2)
-        plates[f"pad_{side}"] = _solid(f"pad_{side}", _box(lo, hi), (0.1, 0.1, 0.1), "pad")
+        plates[f"pad_{side}"] = _box_part(f"pad_{side}", lo, hi, (0.1, 0.1, 0.1), "pad")
     parts += [cyl2, finger, *plates.values()]
     e = bl.edge
     block_m = _box((-e / 2, y_tip, zc - e / 2), (e / 2, y_tip + e, zc + e / 2)) + \
@@ -185,8 +202,8 @@ def build(p: PickupParams) -> Assembly:
             m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate((0.0, y_s + e + bl.stem, zz))
         neighbours.append(_solid(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", m, BLOCK_COLOR, "block"))
     parts += neighbours
-    baffles = [_solid(f"baffle_{side}", _box((-30.0, y_s, zc + sgn * bl.pitch / 2 - 1.0),
-                                             (30.0, y_s + 30.0, zc + sgn * bl.pitch / 2 + 1.0)), FRAME_COLOR, "baffle")
+    baffles = [_box_part(f"baffle_{side}", (-30.0, y_s, zc + sgn * bl.pitch / 2 - 1.0),
+                         (30.0, y_s + 30.0, zc + sgn * bl.pitch / 2 + 1.0), FRAME_COLOR, "baffle")
                for side, sgn in (("left", -1.0), ("right", 1.0))]
     parts += baffles
 

@@ -26,6 +26,7 @@ from geomgen.kinematics.cam import CamCycle, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
+from geomgen.parts.shape import Rod, Shape, StockCut, translated, union
 from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold, to_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.gear import GearSpec, gear_outline, radii
@@ -116,7 +117,15 @@ def _sheet(name: str, a: tuple[float, float], b: tuple[float, float], thickness:
 def _shift_z(part: Part, dz: float) -> Part:
     v = part.vertices.copy()
     v[:, 2] += dz
-    return replace(part, vertices=v)
+    shape = None if part.shape is None else translated(part.shape, (0.0, 0.0, dz))
+    return replace(part, vertices=v, shape=shape)
+
+
+def _pin(x: float, y: float, z0: float, z1: float, d: float, tol: float) -> Part:
+    """A steel pin of diameter ``d`` standing along z at (x, y) from z0 to z1 (mm), cut from rod."""
+    rod = Rod(d / 2.0, (x, y, z0), (x, y, z1), StockCut(f"steel rod D{d:g}", z1 - z0))
+    return part_from_manifold("pin", cylinder_z(d / 2.0, z0, z1, tol).translate((x, y, 0.0)), profile=None,
+                              thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin", shape=Shape((rod,)))
 
 
 def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickness=0.0) -> Part:
@@ -125,8 +134,10 @@ def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickne
     for q in parts:
         m = to_manifold(q)
         solid = m if solid is None else solid + m
+    shapes = [q.shape for q in parts]
+    shape = union(*shapes) if all(sh is not None for sh in shapes) else None
     return part_from_manifold(name, solid, profile=profile, thickness=thickness, color=color, kind=kind,
-                              dxf=profile is not None)
+                              dxf=profile is not None, shape=shape)
 
 
 def build(p: PlanterParams) -> Assembly:
@@ -213,8 +224,7 @@ def build(p: PlanterParams) -> Assembly:
     back_plate = _plate("back_plate", _hull([(0.0, 0.0), rel(F0, C), rel(E0, C)], 7.0),
                         [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, (0.2, 0.6, 0.6), "plate",
                         "back_duckbill_plate")
-    pin = part_from_manifold("pin", cylinder_z(dk.pin_diameter / 2.0, z_back[0], z_front[1], tol).translate(
-        (rel(E0, C)[0], rel(E0, C)[1], 0.0)), profile=None, thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin")
+    pin = _pin(*rel(E0, C), z_back[0], z_front[1], dk.pin_diameter, tol)
     back_sheet = _sheet("back_sheet", (0.0, 0.0), rel(Qc, C), dk.thickness, dk.width, tol, (0.2, 0.6, 0.6))
     # front duckbill: plate around D with the slot for E, and its sheet D -> P
     th1_all = state0["theta1"]
@@ -231,8 +241,7 @@ def build(p: PlanterParams) -> Assembly:
     front_sheet = _sheet("front_sheet", (0.0, 0.0), rel(Pc, D), dk.thickness, dk.width, tol, (0.6, 0.3, 0.6))
 
     # the pivot pins C and D stand on the arm plate, through both duckbill plates
-    pivots = [part_from_manifold("pin", cylinder_z(dk.pin_diameter / 2.0, z_arm[0], z_front[1], tol).translate(
-        (x, y, 0.0)), profile=None, thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin") for x, y in (C, D)]
+    pivots = [_pin(x, y, z_arm[0], z_front[1], dk.pin_diameter, tol) for x, y in (C, D)]
     arm_body = _merge("arm", [_shift_z(arm_plate, z_arm[0]), *pivots], "arm", (0.5, 0.5, 0.5),
                       profile=arm_plate.profile, thickness=arm_plate.thickness)
     arm_parts = {}

@@ -22,7 +22,8 @@ from geomgen.kinematics import seedmeter as kin
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
-from geomgen.parts.manifold import needle_manifold
+from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
+from geomgen.parts.shape import StockCut, prism_shape
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
 from geomgen.profiles.gear import GearSpec, gear_outline, min_teeth_without_undercut, radii
@@ -214,6 +215,9 @@ def build(p: SeedMeterParams) -> Assembly:
     hz = zl["housing"]
     housing_part = extrude_plate("housing", housing_prof, hz[1] - hz[0], tol=tol, color=HOUSING_COLOR,
                                  kind="shell", dxf=False)
+    # the planet shell is cut from tube: no printer bed or sheet takes a ring of its size
+    housing_part = replace(housing_part, shape=prism_shape(housing_prof, hz[1] - hz[0], stock=StockCut(
+        f"tube D{2 * p.housing.R2:g} x {p.housing.wall:g}", hz[1] - hz[0])))
     trough = extrude_plate("hopper", PlateProfile(trough_outer, holes=trough_holes, label="hopper"),
                            zl["hopper"][1] - zl["hopper"][0], tol=tol, color=HOPPER_COLOR,
                            kind="hopper", dxf=False)
@@ -223,14 +227,15 @@ def build(p: SeedMeterParams) -> Assembly:
                             allowed=f"<= {zl['hopper'][1] - nd.d_bore / 2 - nd.wall - max(needle_z(p, 1)):.1f} mm")
     manifold_parts = {}
     for parity in (1, 2):
+        dims = dict(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1], needle_z=needle_z(p, parity),
+                    L=nd.L, d_bore=nd.d_bore, needle_wall=nd.wall, cap=nd.cap, D_x=nd.D_x)
         try:
-            solid = needle_manifold(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1],
-                                    needle_z=needle_z(p, parity), L=nd.L, d_bore=nd.d_bore,
-                                    needle_wall=nd.wall, cap=nd.cap, D_x=nd.D_x, tol=tol)
+            solid = needle_manifold(**dims, tol=tol)
         except ValueError as exc:
             raise GeometryError(str(exc), key="needles.L") from None
         manifold_parts[parity] = part_from_manifold("manifold", solid, profile=None, thickness=0.0,
-                                                    color=MANIFOLD_COLOR, kind="manifold")
+                                                    color=MANIFOLD_COLOR, kind="manifold",
+                                                    shape=needle_manifold_shape(**dims))
         if not nd.stagger:
             manifold_parts[2] = manifold_parts[1]
             break

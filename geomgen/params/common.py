@@ -43,3 +43,21 @@ class OutputSettings(Table):
                         description="laser kerf width; DXF outlines grow and holes shrink by kerf/2, mm")
     sweep_step: float = Field(1.0, ge=0.01, le=30.0,
                               description="sampling step of the interference sweep, deg")
+
+
+BedLength = Annotated[float, Field(gt=0.0, le=10_000.0)]
+"""A printer bed or sheet side in mm, 0 < value <= 10 m."""
+
+
+class ManufacturingSettings(Table):
+    """How the parts are made: the printer bed, the laser sheet, nesting, materials by part family."""
+
+    printer_bed: tuple[BedLength, BedLength, BedLength] = Field(
+        (250.0, 210.0, 220.0), description="printer build volume x, y, z, mm")
+    sheet: tuple[BedLength, BedLength] = Field((600.0, 400.0), description="laser sheet width, height, mm")
+    nesting_gap: float = Field(3.0, ge=0.0, le=100.0,
+                               description="gap between nested parts and to the sheet edge, mm (at least the kerf)")
+    nesting_evaluations: int = Field(20_000, ge=100, le=10_000_000,
+                                     description="evaluation budget of the nester per sheet (repeatable results)")
+    materials: dict[str, str] = Field(default_factory=dict,
+                                      description="material of each part family (the part kind: gear, plate, ...)")

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, OutputSettings, SmallLength, Table
+from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 
 
 class Linkage(Table):
@@ -89,3 +89,4 @@ class PickupParams(Table):
     block: Block
     cycle: Cycle
     output: OutputSettings = OutputSettings()
+    manufacturing: ManufacturingSettings = ManufacturingSettings()

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, OutputSettings, SmallLength, Table
+from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 from geomgen.params.gears import RackSettings
 
 
@@ -87,3 +87,4 @@ class PlanterParams(Table):
     plug: Plug
     duckbill: Duckbill
     output: OutputSettings = OutputSettings()
+    manufacturing: ManufacturingSettings = ManufacturingSettings()

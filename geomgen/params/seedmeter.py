@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, OutputSettings, SmallLength, Table
+from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 from geomgen.params.gears import RackSettings
 
 
@@ -120,3 +120,4 @@ class SeedMeterParams(Table):
     operation: Operation
     seed: Seed
     output: OutputSettings = OutputSettings()
+    manufacturing: ManufacturingSettings = ManufacturingSettings()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import manifold3d as m3d
 
+from geomgen.parts.shape import Primitive, Rod, Shape, StockCut
 from geomgen.parts.solid import cylinder_x, cylinder_z
 
 
@@ -35,3 +36,29 @@ def needle_manifold(*, d_inner: float, wall: float, z0: float, z1: float, needle
         cut = cut + cylinder_x(rn_in, 0.0, L - cap, tol, z=z)
         cut = cut + cylinder_x(D_x / 2.0, L - cap - 1.0, L + 1.0, tol, z=z)
     return solid - cut
+
+
+def needle_manifold_shape(*, d_inner: float, wall: float, z0: float, z1: float, needle_z: list[float],
+                          L: float, d_bore: float, needle_wall: float, cap: float, D_x: float) -> Shape:
+    """The exact solid of ``needle_manifold`` with what the workshop cuts it from.
+
+    The tube is cut from tube stock and drilled for the needles; each needle is cut from
+    thinner tube, pushed through its hole to the bore and closed at the tip by a cap
+    with the suction hole.  Same arguments as ``needle_manifold`` (mm).
+    """
+    r_in, r_out = d_inner / 2.0, d_inner / 2.0 + wall
+    rn_in, rn_out = d_bore / 2.0, d_bore / 2.0 + needle_wall
+    zs = ", ".join(f"{z:g}" for z in needle_z)
+    tube = StockCut(f"tube D{2 * r_out:g} x {wall:g}", z1 - z0,
+                    (f"{len(needle_z)} radial holes D{2 * rn_out:g} through one wall, in line, "
+                     f"at z = {zs} mm from the tube's middle",))
+    needle = StockCut(f"tube D{2 * rn_out:g} x {needle_wall:g}", L - r_in,
+                      (f"tip closed by a {cap:g} mm cap with a D{D_x:g} suction hole; "
+                       f"tip {L:g} mm from the manifold axis",))
+    add: list[Primitive] = [Rod(r_out, (0.0, 0.0, z0), (0.0, 0.0, z1), tube)]
+    add += [Rod(rn_out, (0.0, 0.0, z), (L, 0.0, z), needle) for z in needle_z]
+    cut: list[Primitive] = [Rod(r_in, (0.0, 0.0, z0 - 1.0), (0.0, 0.0, z1 + 1.0))]
+    for z in needle_z:
+        cut += [Rod(rn_in, (0.0, 0.0, z), (L - cap, 0.0, z)),
+                Rod(D_x / 2.0, (L - cap - 1.0, 0.0, z), (L + 1.0, 0.0, z))]
+    return Shape(tuple(add), tuple(cut))

@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 import manifold3d as m3d
 import numpy as np
 
+from geomgen.parts.shape import Primitive, Prism, Rod, Shape, prism_shape
 from geomgen.profiles.contour import PlateProfile, arc_segments, discretize
 
 
@@ -26,6 +27,9 @@ class Part:
         volume: the solid's volume, mm^3.
         dxf: whether the part is cut from plate and gets a DXF.
         tol: the chordal tolerance its profile was tessellated with, mm (plates).
+        shape: the exact solid in the part frame (CAD, print and stock routes), None for
+            parts that are not made (seedlings, plugs, blocks).
+        catalogue: for a bought part, what to order (its mesh is the envelope the sweep uses).
     """
 
     name: str
@@ -38,6 +42,8 @@ class Part:
     volume: float
     dxf: bool = True
     tol: float = 0.0
+    shape: Shape | None = None
+    catalogue: str = ""
 
 
 class SolidError(RuntimeError):
@@ -81,12 +87,12 @@ def extrude_plate(name: str, profile: PlateProfile, thickness: float, *, tol: fl
     solid = m3d.Manifold.extrude(cs, thickness)
     part = part_from_manifold(name, solid, profile=profile, thickness=thickness,
                               color=color, kind=kind, dxf=dxf)
-    return replace(part, tol=tol)
+    return replace(part, tol=tol, shape=prism_shape(profile, thickness))
 
 
 def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile | None,
                        thickness: float, color: tuple[float, float, float], kind: str,
-                       dxf: bool = False) -> Part:
+                       dxf: bool = False, shape: Shape | None = None) -> Part:
     """Check a manifold3d solid and turn it into a Part (float64 mesh)."""
     status = solid.status()
     if status != m3d.Error.NoError:
@@ -98,7 +104,7 @@ def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile 
     faces = np.asarray(mesh.tri_verts, dtype=np.int32)
     return Part(name=name, vertices=np.ascontiguousarray(verts), faces=faces, profile=profile,
                 thickness=thickness, color=color, kind=kind, volume=float(solid.volume()),
-                dxf=dxf and profile is not None)
+                dxf=dxf and profile is not None, shape=shape)
 
 
 def cylinder_z(radius: float, z0: float, z1: float, tol: float) -> m3d.Manifold:
@@ -117,3 +123,43 @@ def to_manifold(part: Part) -> m3d.Manifold:
     mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
                     tri_verts=np.asarray(part.faces, dtype=np.uint32))
     return m3d.Manifold(mesh)
+
+
+def _rod_manifold(rod: Rod, tol: float) -> m3d.Manifold:
+    """A cylinder between the rod's end points."""
+    a, b = np.asarray(rod.start, dtype=float), np.asarray(rod.end, dtype=float)
+    axis = b - a
+    length = float(np.linalg.norm(axis))
+    cyl = cylinder_z(rod.radius, 0.0, length, tol)
+    u = axis / length
+    tilt = math.degrees(math.acos(max(-1.0, min(1.0, u[2]))))
+    turn = math.degrees(math.atan2(u[1], u[0]))
+    return cyl.rotate((0.0, tilt, 0.0)).rotate((0.0, 0.0, turn)).translate(tuple(a))
+
+
+def primitive_manifold(q: Primitive, tol: float) -> m3d.Manifold:
+    """One primitive of a ``Shape`` as a manifold3d solid, curves within ``tol`` (mm)."""
+    if isinstance(q, Prism):
+        solid = m3d.Manifold.extrude(cross_section(q.profile, tol), q.height).translate((0.0, 0.0, q.z0))
+        if q.frame is not None:
+            solid = solid.transform(np.asarray(q.frame, dtype=float))
+        return solid
+    if isinstance(q, Rod):
+        return _rod_manifold(q, tol)
+    lo, hi = np.asarray(q.lo, dtype=float), np.asarray(q.hi, dtype=float)
+    return m3d.Manifold.cube(tuple(hi - lo)).translate(tuple(lo))
+
+
+def shape_manifold(shape: Shape, tol: float) -> m3d.Manifold:
+    """A ``Shape`` as a manifold3d solid.
+
+    Raises:
+        SolidError: the booleans give an invalid or empty solid.
+    """
+    solid = m3d.Manifold.batch_boolean([primitive_manifold(q, tol) for q in shape.add], m3d.OpType.Add)
+    if shape.cut:
+        cut = m3d.Manifold.batch_boolean([primitive_manifold(q, tol) for q in shape.cut], m3d.OpType.Add)
+        solid = solid - cut
+    if solid.status() != m3d.Error.NoError or solid.is_empty():
+        raise SolidError("the shape gives no valid solid")
+    return solid

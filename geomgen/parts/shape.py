@@ -1,0 +1,152 @@
+"""Exact descriptions of part solids, beside their meshes: what CAD kernels and the workshop need.
+
+A part's mesh (manifold3d) serves the sweep and the viewers.  Its ``Shape`` says the
+same solid exactly, as a few primitives in the part frame, so that a CAD kernel can
+rebuild it with true circles and curves (``geomgen.export.step``), the printer route can
+rebuild the printed body alone, and the stock route can read cut lengths:
+
+- ``Prism``: a plate profile extruded along z from ``z0`` by ``height``, then placed by
+  an optional rigid ``frame`` (3 x 4, rotation and translation, no mirror).
+- ``Rod``: a solid cylinder between two points.
+- ``Box``: an axis-aligned box.
+
+``Shape.add`` are united, then ``Shape.cut`` removed.  A primitive cut from bar or tube
+carries the ``StockCut`` that says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from geomgen.profiles.contour import PlateProfile
+
+
+@dataclass(frozen=True)
+class StockCut:
+    """A piece cut from bought bar, tube or wire.
+
+    Attributes:
+        item: what to buy, e.g. ``"steel rod D8"``, ``"steel tube D16 x 2"``.
+        length_mm: the cut length, mm.
+        drilling: holes to drill or other work, in words with mm, e.g. ``"12 radial holes D6 at z = ..."``.
+    """
+
+    item: str
+    length_mm: float
+    drilling: tuple[str, ...] = ()
+
+
+Frame = tuple[tuple[float, float, float, float], ...]
+"""A rigid placement as 3 rows of [R | t], mm."""
+
+
+@dataclass(frozen=True)
+class Prism:
+    """A profile extruded along +z from ``z0`` by ``height`` (mm), then placed by ``frame``."""
+
+    profile: PlateProfile
+    z0: float
+    height: float
+    frame: Frame | None = None
+    stock: StockCut | None = None
+
+
+@dataclass(frozen=True)
+class Rod:
+    """A solid cylinder of ``radius`` from ``start`` to ``end`` (mm)."""
+
+    radius: float
+    start: tuple[float, float, float]
+    end: tuple[float, float, float]
+    stock: StockCut | None = None
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box from ``lo`` to ``hi`` (mm)."""
+
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+    stock: StockCut | None = None
+
+
+Primitive = Prism | Rod | Box
+
+
+@dataclass(frozen=True)
+class Shape:
+    """The union of ``add`` less the union of ``cut``, in the part frame."""
+
+    add: tuple[Primitive, ...]
+    cut: tuple[Primitive, ...] = ()
+
+
+def prism_shape(profile: PlateProfile, height: float, *, stock: StockCut | None = None) -> Shape:
+    """A plate of ``height`` (mm) from z = 0, as ``extrude_plate`` makes it."""
+    return Shape((Prism(profile, 0.0, height, None, stock),))
+
+
+def frame_matrix(frame: Frame | None) -> np.ndarray:
+    """The 4 x 4 column-vector matrix of a frame (identity for None)."""
+    m = np.eye(4)
+    if frame is not None:
+        m[:3, :] = np.asarray(frame, dtype=float)
+    return m
+
+
+def _as_frame(m: np.ndarray) -> Frame:
+    return tuple(tuple(float(v) for v in row) for row in m[:3, :])
+
+
+def transformed(shape: Shape, m: np.ndarray) -> Shape:
+    """The shape moved by the rigid 4 x 4 matrix ``m`` (rotation and translation, mm).
+
+    Raises:
+        ValueError: ``m`` is not a proper rigid motion (a mirror or a scale).
+    """
+    r = m[:3, :3]
+    if not np.allclose(r @ r.T, np.eye(3), atol=1e-9) or np.linalg.det(r) < 0:
+        raise ValueError("a shape moves by rotations and translations only")
+
+    def move(q: Primitive) -> Primitive:
+        if isinstance(q, Prism):
+            return replace(q, frame=_as_frame(m @ frame_matrix(q.frame)))
+        if isinstance(q, Rod):
+            a, b = (tuple(float(v) for v in (r @ np.asarray(p) + m[:3, 3])) for p in (q.start, q.end))
+            return replace(q, start=a, end=b)
+        if not np.allclose(r, np.eye(3)):
+            raise ValueError("a box moves by translations only")
+        lo, hi = (tuple(float(v) for v in np.asarray(p) + m[:3, 3]) for p in (q.lo, q.hi))
+        return replace(q, lo=lo, hi=hi)
+
+    return Shape(tuple(move(q) for q in shape.add), tuple(move(q) for q in shape.cut))
+
+
+def translated(shape: Shape, offset: tuple[float, float, float]) -> Shape:
+    """The shape moved by ``offset`` (mm)."""
+    m = np.eye(4)
+    m[:3, 3] = offset
+    return transformed(shape, m)
+
+
+def union(*shapes: Shape) -> Shape:
+    """Several shapes as one.
+
+    Raises:
+        ValueError: a shape has cuts (they would cut the others too).
+    """
+    if any(s.cut for s in shapes):
+        raise ValueError("only shapes without cuts unite")
+    return Shape(tuple(q for s in shapes for q in s.add))
+
+
+def stock_cuts(shape: Shape) -> list[StockCut]:
+    """The pieces of the shape that are cut from bar or tube, in order."""
+    return [q.stock for q in shape.add if q.stock is not None]
+
+
+def made_primitives(shape: Shape) -> Shape:
+    """The shape less its stock pieces: what a printer or a laser makes."""
+    return Shape(tuple(q for q in shape.add if q.stock is None), shape.cut)
