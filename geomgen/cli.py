@@ -97,10 +97,12 @@ def _parser() -> argparse.ArgumentParser:
                        help="write into a non-empty folder geomgen did not write (its files are kept)")
 
     g = sub.add_parser("generate", help="write every part, the USD stage and the report",
-                       description="Write STL and DXF parts, the USD stage, report.json and report.md.")
+                       description="Write STL and DXF parts, print-ready STLs, nested sheets, the STEP "
+                                   "assembly, the USD stage, bom.csv, report.json and report.md.")
     run_options(g)
-    g.add_argument("--formats", type=_formats, default=("stl", "dxf", "usd"), metavar="LIST",
-                   help="comma-separated subset of stl,dxf,usd (default: all)")
+    g.add_argument("--formats", type=_formats, default=("stl", "dxf", "usd", "step"), metavar="LIST",
+                   help="comma-separated subset of stl,dxf,usd,step (default: all); stl brings the "
+                        "print-ready STLs, dxf the nested sheets")
     c = sub.add_parser("check", help="kinematics and checks only: write the report alone",
                        description="Compute the mechanism and write report.json and report.md only.")
     run_options(c)
@@ -132,7 +134,7 @@ def main(argv: list[str] | None = None) -> int:
     progress = _Progress(not args.quiet)
     try:
         result = run(args.params, args.out,
-                     formats=getattr(args, "formats", ("stl", "dxf", "usd")),
+                     formats=getattr(args, "formats", ("stl", "dxf", "usd", "step")),
                      report_only=args.command == "check", step_deg=args.step, force=args.force,
                      progress=progress)
     except ParamError as exc:

@@ -17,6 +17,10 @@ from geomgen.interference.sweep import PairResult, clearance_curves, summary, sw
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
 from geomgen.export.usd import write_usd
+from geomgen.export.workshop import (step_solids, write_assembly_step, write_bom_csv, write_print_stls,
+                                     write_sheets)
+from geomgen.manufacturing.bom import bom_rows
+from geomgen.manufacturing.plan import Workshop, manufacturing_section, plan_workshop, unrouted_warnings
 from geomgen.mechanisms import pickup, planter, seedmeter
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
@@ -24,7 +28,7 @@ from geomgen.params.pickup import PickupParams
 from geomgen.params.planter import PlanterParams
 from geomgen.params.seedmeter import SeedMeterParams
 
-FORMATS = ("stl", "dxf", "usd")
+FORMATS = ("stl", "dxf", "usd", "step")
 
 Progress = Callable[[str], None]
 
@@ -103,6 +107,12 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     _check_effort(assembly, step, name)
     if "dxf" in formats and not report_only:
         _check_kerf(assembly, params, name)       # before the sweep: it is refused either way
+    progress("workshop routes and nesting")
+    try:
+        workshop = plan_workshop(assembly, params, safe_name=safe_name,
+                                 nest_sheets="dxf" in formats and not report_only)
+    except ParamError as exc:
+        raise exc.with_file(name) from None
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
@@ -115,7 +125,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                             source=Path(params_path).name, progress=progress,
-                            results=results, phases=phases)
+                            results=results, phases=phases, workshop=workshop)
         folder.commit(tmp, target, [f["path"] for f in report["files"]] + ["report.json"])
     except ParamError as exc:
         folder.abort(tmp)
@@ -184,8 +194,37 @@ def _plots(assembly: Assembly, params: Params, tol: float) -> list[tuple[str, st
              lambda path: plot_pickup_path(a, p, path))]
 
 
+def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Workshop, *,
+                    formats: tuple[str, ...], progress: Progress, record) -> dict[str, list[str]]:
+    """Print-ready STLs, nested sheets and the STEP assembly; returns part -> its workshop files."""
+    files_of: dict[str, list[str]] = {}
+    if "stl" in formats:
+        progress("print-ready STL")
+        for part, rels in write_print_stls(workshop, tmp).items():
+            for rel in rels:
+                record(rel, "print", part)
+            files_of.setdefault(part, []).extend(rels)
+    if "dxf" in formats:
+        for part in assembly.parts:
+            if part.dxf:
+                files_of.setdefault(part.name, []).append(f"dxf/{safe_name(part.name)}.dxf")
+        progress("nested sheets")
+        write_sheets(assembly, workshop, tmp, kerf=params.output.kerf, tol=params.output.tolerance)
+        for s in workshop.sheets:
+            record(s.path, "sheet", "")
+    return files_of
+
+
+def _write_step(assembly: Assembly, tmp: Path, workshop: Workshop, progress: Progress, record) -> list[dict]:
+    progress("STEP assembly")
+    rows = write_assembly_step(assembly, step_solids(assembly, workshop), tmp / "assembly.step")
+    record("assembly.step", "step", "")
+    return rows
+
+
 def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...],
-               source: str, progress: Progress, results: list[PairResult], phases: np.ndarray) -> dict:
+               source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
+               workshop: Workshop) -> dict:
     tol = params.output.tolerance
     files: list[dict[str, str]] = []
 
@@ -213,6 +252,8 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         rel = f"{assembly.mechanism}.usda"
         write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
         record(rel, "usd", "")
+    files_of = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress, record=record)
+    step_rows = _write_step(assembly, tmp, workshop, progress, record) if "step" in formats else []
     images = []
     progress("plots")
     for name, title, draw in _plots(assembly, params, tol):
@@ -227,6 +268,13 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     progress("report")
     data = report_data(assembly, params.model_dump(mode="json"), source, files,
                        interference=summary(results, phases))
+    data["warnings"] += unrouted_warnings(workshop)
+    data["manufacturing"] = manufacturing_section(workshop, params, files_of)
+    data["manufacturing"]["step_solids"] = step_rows
+    bom = bom_rows(assembly, workshop, files_of)
+    data["manufacturing"]["bom"] = bom
+    write_bom_csv(bom, tmp / "bom.csv")
+    record("bom.csv", "bom", "")
     write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
     data["files"] = files

@@ -1,4 +1,4 @@
-"""DXF cut profiles for the laser cutter, one file per plate part.
+"""DXF cut profiles for the laser cutter: one file per plate part, and nested sheets.
 
 R2000, millimetres ($INSUNITS = 4).  Layer CUT holds only closed LWPOLYLINEs
 (true arcs as bulges, each split so that its chord sags less than the tolerance,
@@ -100,6 +100,64 @@ def _label_strokes(profile: PlateProfile, tol: float) -> list[np.ndarray]:
     return []
 
 
+def _new_doc() -> ezdxf.document.Drawing:
+    """An R2000 drawing in mm with the CUT and ENGRAVE layers."""
+    doc = ezdxf.new("R2000")
+    doc.units = ezdxf.units.MM
+    doc.layers.add(CUT, color=1)
+    doc.layers.add(ENGRAVE, color=5)
+    return doc
+
+
+def _placer(rotation_deg: float, offset: tuple[float, float]):
+    """(n, 2) points -> the same turned counter-clockwise by ``rotation_deg`` about the origin, then moved."""
+    a = np.radians(rotation_deg)
+    rot = np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]])
+    return lambda xy: np.asarray(xy, dtype=float) @ rot + np.asarray(offset, dtype=float)
+
+
+def add_profile(msp, profile: PlateProfile, label_profile: PlateProfile, *, tol: float,
+                rotation_deg: float = 0.0, offset: tuple[float, float] = (0.0, 0.0)) -> None:
+    """Add a (kerf-offset) profile's cut contours and its label to a modelspace, placed rigidly.
+
+    Args:
+        msp: the ezdxf modelspace.
+        profile: the contours to cut, mm.
+        label_profile: the nominal profile the label is fitted into.
+        tol: chordal tolerance, mm.
+        rotation_deg: counter-clockwise turn about the profile's origin, deg (no mirror, so bulges keep).
+        offset: translation after the turn, mm.
+    """
+    place = _placer(rotation_deg, offset)
+    for c in (profile.outer, *profile.holes):
+        circle = as_circle(c)
+        if circle is not None:   # a round contour is cut as a CIRCLE: every reader gets it exact
+            centre = place([[circle.cx, circle.cy]])[0]
+            msp.add_circle((float(centre[0]), float(centre[1])), circle.r, dxfattribs={"layer": CUT})
+            continue
+        c = split_arcs(c, tol)
+        xy = place(c.xy)
+        pts = [(float(x), float(y), float(b)) for (x, y), b in zip(xy, c.bulge)]
+        msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": CUT})
+    for hole in profile.circles:
+        centre = place([[hole.cx, hole.cy]])[0]
+        msp.add_circle((float(centre[0]), float(centre[1])), hole.r, dxfattribs={"layer": CUT})
+    for glyph in _label_strokes(label_profile, tol):
+        if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
+            glyph = glyph[:-1]
+        there_and_back = place(np.vstack([glyph, glyph[-2::-1]]))
+        msp.add_lwpolyline([tuple(map(float, p)) for p in there_and_back], dxfattribs={"layer": ENGRAVE})
+
+
+def _save(doc: ezdxf.document.Drawing, path: Path) -> None:
+    """Audit and write a drawing with fixed metadata."""
+    auditor = doc.audit()
+    if auditor.has_errors:
+        raise ValueError(f"{path.name}: ezdxf audit found {len(auditor.errors)} errors")
+    with open(path, "wt", encoding="utf-8", newline="\n") as fh:
+        doc.write(fh)
+
+
 def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: float = 0.01) -> None:
     """Write one plate profile as a DXF cut file.
 
@@ -115,32 +173,28 @@ def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: floa
     """
     prof = kerf_offset(profile, kerf, tol)
     with _fixed_metadata():
-        doc = ezdxf.new("R2000")
-        doc.units = ezdxf.units.MM
-        doc.layers.add(CUT, color=1)
-        doc.layers.add(ENGRAVE, color=5)
+        doc = _new_doc()
+        add_profile(doc.modelspace(), prof, profile, tol=tol)
+        _save(doc, path)
+
+
+def write_sheet_dxf(placed: list[tuple[PlateProfile, float, tuple[float, float]]], path: Path, *,
+                    kerf: float = 0.0, tol: float = 0.01) -> None:
+    """Write a nested sheet: each (profile, rotation deg, offset mm) cut where the nester put it.
+
+    Same dialect as ``write_dxf``; the kerf offset is applied to each part as there.
+
+    Raises:
+        KerfError: the kerf closes a contour or a hole.
+        ValueError: the audit finds an error.
+    """
+    with _fixed_metadata():
+        doc = _new_doc()
         msp = doc.modelspace()
-        for c in (prof.outer, *prof.holes):
-            circle = as_circle(c)
-            if circle is not None:   # a round contour is cut as a CIRCLE: every reader gets it exact
-                msp.add_circle((circle.cx, circle.cy), circle.r, dxfattribs={"layer": CUT})
-                continue
-            c = split_arcs(c, tol)
-            pts = [(float(x), float(y), float(b)) for (x, y), b in zip(c.xy, c.bulge)]
-            msp.add_lwpolyline(pts, format="xyb", close=True, dxfattribs={"layer": CUT})
-        for c in prof.circles:
-            msp.add_circle((c.cx, c.cy), c.r, dxfattribs={"layer": CUT})
-        for glyph in _label_strokes(profile, tol):
-            if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
-                glyph = glyph[:-1]
-            there_and_back = np.vstack([glyph, glyph[-2::-1]])
-            msp.add_lwpolyline([tuple(map(float, p)) for p in there_and_back],
-                               dxfattribs={"layer": ENGRAVE})
-        auditor = doc.audit()
-        if auditor.has_errors:
-            raise ValueError(f"{path.name}: ezdxf audit found {len(auditor.errors)} errors")
-        with open(path, "wt", encoding="utf-8", newline="\n") as fh:
-            doc.write(fh)
+        for profile, rotation, offset in placed:
+            add_profile(msp, kerf_offset(profile, kerf, tol), profile, tol=tol, rotation_deg=rotation,
+                        offset=offset)
+        _save(doc, path)
 
 
 def arc_count(profile: PlateProfile) -> int:

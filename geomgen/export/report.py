@@ -102,6 +102,28 @@ def _rows_table(title: str, rows: list[dict], ref: dict | None) -> list[str]:
     return out
 
 
+def _workshop_md(mf: dict[str, Any] | None) -> list[str]:
+    """The bill of materials, the routes and the nested sheets as Markdown tables."""
+    if not mf:
+        return []
+    bed = " x ".join(f"{v:g}" for v in mf["printer_bed_mm"])
+    out = ["## Bill of materials", "",
+           f"Printer bed {bed} mm; laser sheet {mf['sheet_mm'][0]:g} x {mf['sheet_mm'][1]:g} mm, parts "
+           f"{mf['nesting_gap_mm']:g} mm apart.  Also in `bom.csv`.", "",
+           "| item | process | material | size or cut length | quantity | files |", "|---|---|---|---|---|---|"]
+    out += [f"| {r['item']} | {r['process']} | {r['material']} | {r['size']} | {r['quantity']} | "
+            + " ".join(f"`{f}`" for f in r["files"]) + " |" for r in mf.get("bom", [])]
+    out += ["", "## Routes", "", "| part | process | material | thickness (mm) | note |", "|---|---|---|---|---|"]
+    out += [f"| {r['part']} | {r['process']} | {r['material']} | {_fmt(r['thickness_mm']) if r['thickness_mm'] else ''}"
+            f" | {r.get('note', '')} |" for r in mf["parts"]]
+    if mf["sheets"]:
+        out += ["", "## Nested sheets", "", "| sheet | material | thickness (mm) | parts | utilisation |",
+                "|---|---|---|---|---|"]
+        out += [f"| `{s['path']}` | {s['material']} | {s['thickness_mm']:g} | {len(s['parts'])} | "
+                f"{100 * s['utilisation']:.1f} % |" for s in mf["sheets"]]
+    return out + [""]
+
+
 def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> None:
     """Write the human report: gear data, mesh, parts, files and plots.
 
@@ -177,6 +199,7 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
             out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | {cert} | "
                        f"{pr['phase_deg']:g} | {flag} |")
         out.append("")
+    out += _workshop_md(data.get("manufacturing"))
     out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]
     out += [f"| {p['name']} | {p['kind']} | {p['volume_mm3']:.1f} | {p['triangles']} |" for p in data["parts"]]
     out += ["", "## Files", "", "| file | kind | part |", "|---|---|---|"]

@@ -57,7 +57,7 @@ class ManufacturingSettings(Table):
     sheet: tuple[BedLength, BedLength] = Field((600.0, 400.0), description="laser sheet width, height, mm")
     nesting_gap: float = Field(3.0, ge=0.0, le=100.0,
                                description="gap between nested parts and to the sheet edge, mm (at least the kerf)")
-    nesting_evaluations: int = Field(20_000, ge=100, le=10_000_000,
+    nesting_evaluations: int = Field(2_000, ge=100, le=10_000_000,
                                      description="evaluation budget of the nester per sheet (repeatable results)")
     materials: dict[str, str] = Field(default_factory=dict,
                                       description="material of each part family (the part kind: gear, plate, ...)")

@@ -148,5 +148,7 @@ def stock_cuts(shape: Shape) -> list[StockCut]:
 
 
 def made_primitives(shape: Shape) -> Shape:
-    """The shape less its stock pieces: what a printer or a laser makes."""
+    """The shape less its stock pieces: what a printer or a laser makes (``shape`` itself if it has none)."""
+    if all(q.stock is None for q in shape.add):
+        return shape
     return Shape(tuple(q for q in shape.add if q.stock is None), shape.cut)

@@ -1,0 +1,87 @@
+"""Workshop files: print-ready STLs, nested sheet DXFs, bom.csv and the STEP assembly."""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+
+from geomgen.export.dxf import write_sheet_dxf
+from geomgen.export.step import write_step
+from geomgen.export.stl import check_mesh
+from geomgen.manufacturing.bom import COLUMNS
+from geomgen.manufacturing.plan import Workshop
+from geomgen.mechanisms.assembly import Assembly
+from geomgen.parts.shape import Rod, Shape, made_primitives
+from geomgen.parts.solid import shape_manifold
+
+import trimesh
+
+
+def write_print_stls(workshop: Workshop, folder: Path) -> dict[str, list[str]]:
+    """Write each printed part's pieces, on the bed, as binary STL; part -> relative paths."""
+    written: dict[str, list[str]] = {}
+    for r in workshop.routes:
+        if r.printed is None or r.part not in workshop.print_files:
+            continue
+        (folder / "print").mkdir(exist_ok=True)
+        for piece, rel in zip(r.printed.pieces, workshop.print_files[r.part]):
+            check_mesh(piece.mesh, rel)
+            (folder / rel).write_bytes(trimesh.exchange.stl.export_stl(piece.mesh))
+            written.setdefault(r.part, []).append(rel)
+    return written
+
+
+def write_sheets(assembly: Assembly, workshop: Workshop, folder: Path, *, kerf: float, tol: float) -> None:
+    """Write one DXF per nested sheet (same dialect as the part DXFs)."""
+    for s in workshop.sheets:
+        (folder / "sheets").mkdir(exist_ok=True)
+        placed = []
+        for pl in s.sheet.placements:
+            profile = assembly.part(pl.part).profile
+            assert profile is not None
+            placed.append((profile, pl.rotation_deg, pl.offset))
+        write_sheet_dxf(placed, folder / s.path, kerf=kerf, tol=tol)
+
+
+def write_bom_csv(rows: list[dict], path: Path) -> None:
+    """The bill of materials as CSV (comma-separated, one header row, lists joined by spaces)."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for row in rows:
+        w.writerow([" ".join(row[c]) if isinstance(row[c], list) else row[c] for c in COLUMNS])
+    path.write_text(buf.getvalue(), encoding="utf-8")
+
+
+def step_solids(assembly: Assembly, workshop: Workshop) -> list[tuple[str, Shape]]:
+    """(name, shape) of each solid of the STEP assembly: every made part's own body, then each
+    piece of stock fitted to it (a pin in a plate) as a solid of its own, named ``<part>/pin_<k>``."""
+    out: list[tuple[str, Shape]] = []
+    for r in workshop.routes:
+        if r.process not in ("laser", "print", "stock"):
+            continue
+        shape = assembly.part(r.part).shape
+        assert shape is not None
+        body = shape if r.process == "stock" else made_primitives(shape)
+        out.append((r.part, body))
+        if r.process != "stock":
+            extras = [q for q in shape.add if q.stock is not None]
+            out += [(f"{r.part}/{'pin' if isinstance(q, Rod) else 'piece'}_{k}", Shape((q,)))
+                    for k, q in enumerate(extras, start=1)]
+    return out
+
+
+def write_assembly_step(assembly: Assembly, solids: list[tuple[str, Shape]], path: Path) -> list[dict]:
+    """Write ``assembly.step``; returns ``{name, part, volume_mm3}`` of each solid (of its mesh, mm^3)."""
+    placements = assembly.placements
+    items = []
+    rows = []
+    for name, shape in solids:
+        part = name if name in placements else name.rsplit("/", 1)[0]
+        items.append((name, shape, placements[part]))
+        whole = assembly.part(part)
+        volume = whole.volume if shape is whole.shape else float(shape_manifold(shape, whole.tol or 0.01).volume())
+        rows.append({"name": name, "part": part, "volume_mm3": volume})
+    write_step(items, path)
+    return rows
