@@ -273,8 +273,9 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     data["manufacturing"]["step_solids"] = step_rows
     bom = bom_rows(assembly, workshop, files_of)
     data["manufacturing"]["bom"] = bom
-    write_bom_csv(bom, tmp / "bom.csv")
-    record("bom.csv", "bom", "")
+    if formats:                                   # generate; check writes the report alone
+        write_bom_csv(bom, tmp / "bom.csv")
+        record("bom.csv", "bom", "")
     write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
     data["files"] = files

@@ -157,5 +157,5 @@ def plan_print(shape: Shape, bed: tuple[float, float, float], tol: float) -> Pri
         solids, dowel_holes = _split_prism(prism, n, tol)
         placed = [lay_flat(_to_trimesh(s.transform(frame_matrix(prism.frame)[:3, :])), bed) for s in solids]
         if all(p is not None for p in placed):
-            return PrintPlan(tuple(p for p in placed if p is not None), dowel_holes // 2)
+            return PrintPlan(tuple(p for p in placed if p is not None), dowel_holes)
     return None

@@ -152,7 +152,7 @@ def route_parts(assembly: Assembly, settings: ManufacturingSettings, *, kerf: fl
 
 
 def _check_not_all_refused(assembly: Assembly, routes: list[Route], settings: ManufacturingSettings) -> None:
-    """A sheet or a bed that takes none of its parts is a mistake in the template."""
+    """A sheet that takes none of the plates, or a bed smaller than every part, is a mistake in the template."""
     plates = [p for p in assembly.parts if p.dxf and p.shape is not None and not p.catalogue]
     if plates and not any(r.process == "laser" and r.fits for r in routes):
         sizes = [np.ptp(outline_polygon(p), axis=0) for p in plates]
@@ -161,11 +161,12 @@ def _check_not_all_refused(assembly: Assembly, routes: list[Route], settings: Ma
         raise ParamError(f"the {settings.sheet[0]:g} x {settings.sheet[1]:g} mm sheet takes none of the "
                          f"{len(plates)} plate parts", key="manufacturing.sheet",
                          allowed=f"at least {need[0]:.1f} x {need[1]:.1f} mm (the smallest plate with its gaps)")
-    refused = [r for r in routes if r.process == "print" and not r.fits]
-    if refused and not any(r.process == "print" and r.fits for r in routes):
-        sizes = [np.sort(np.ptp(assembly.part(r.part).vertices, axis=0)) for r in refused]
-        small = min(sizes, key=lambda s: float(s[-1]))
-        raise ParamError(f"the {' x '.join(f'{v:g}' for v in settings.printer_bed)} mm printer bed takes none of "
-                         f"the {len(refused)} printed parts", key="manufacturing.printer_bed",
-                         allowed=f"at least {small[2]:.1f} x {small[1]:.1f} x {small[0]:.1f} mm "
-                                 f"(the smallest printed part)")
+    made = [p for p in assembly.parts if p.shape is not None and not p.catalogue and p.kind not in CONTEXT_KINDS]
+    extents = [np.sort(np.ptp(p.vertices, axis=0))[::-1] for p in made]
+    bed = np.sort(np.asarray(settings.printer_bed, dtype=float))[::-1]
+    if extents and not any(np.all(e <= bed) for e in extents):
+        small = min(extents, key=lambda e: tuple(e))
+        raise ParamError(f"the {' x '.join(f'{v:g}' for v in settings.printer_bed)} mm printer bed is smaller "
+                         f"than every part", key="manufacturing.printer_bed",
+                         allowed=f"at least {small[0]:.1f} x {small[1]:.1f} x {small[2]:.1f} mm "
+                                 f"(the smallest part, any way round)")

@@ -1,0 +1,308 @@
+"""The workshop outputs: routes, print-ready STLs, nested sheets, bom.csv and the STEP assembly,
+re-read by their own libraries and by the programs that consume them (skipped when absent)."""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import math
+import shutil
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import ezdxf
+import numpy as np
+import pytest
+import shapely
+import trimesh
+
+from conftest import ROOT, TEMPLATES
+from geomgen.manufacturing.routes import PROCESSES
+from geomgen.pipeline import run
+
+SMALL = {"printer_bed": "[180.0, 180.0, 180.0]", "sheet": "[400.0, 300.0]"}
+
+
+def _small_copy(tmp: Path, name: str) -> Path:
+    """The template with a 180 mm cube printer bed and a 400 x 300 mm sheet."""
+    text = (TEMPLATES / f"{name}.toml").read_text()
+    text += "\n[manufacturing]\n" + "".join(f"{k} = {v}\n" for k, v in SMALL.items())
+    path = tmp / f"{name}_small.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="session")
+def pickup_out(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("gen") / "pickup"
+    run(TEMPLATES / "pickup.toml", out, step_deg=10.0)
+    return out
+
+
+@pytest.fixture(scope="session")
+def seedmeter_small_out(tmp_path_factory) -> Path:
+    tmp = tmp_path_factory.mktemp("small")
+    out = tmp / "out"
+    run(_small_copy(tmp, "seedmeter"), out, step_deg=15.0)
+    return out
+
+
+@pytest.fixture(scope="session")
+def outputs(seedmeter_out, planter_out, pickup_out, seedmeter_small_out) -> dict[str, Path]:
+    return {"seedmeter": seedmeter_out, "planter": planter_out, "pickup": pickup_out,
+            "seedmeter_small": seedmeter_small_out}
+
+
+NAMES = ["seedmeter", "planter", "pickup", "seedmeter_small"]
+
+
+def _report(out: Path) -> dict:
+    return json.loads((out / "report.json").read_text())
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_every_part_has_a_route_and_its_files(outputs, name):
+    out = outputs[name]
+    rep = _report(out)
+    mf = rep["manufacturing"]
+    assert [r["part"] for r in mf["parts"]] == [p["name"] for p in rep["parts"]]
+    listed = {f["path"] for f in rep["files"]}
+    for row in mf["parts"]:
+        assert row["process"] in PROCESSES
+        assert row.get("fits", True), row
+        assert row["quantity"] == 1
+        for f in row["files"]:
+            assert f in listed and (out / f).is_file()
+        if row["process"] == "laser":
+            assert row["thickness_mm"] > 0 and any(f.endswith(".dxf") for f in row["files"])
+        if row["process"] == "print":
+            assert row["files"] and all(f.startswith("print/") and f.endswith(".stl") for f in row["files"])
+            assert row["on_largest_flat_face"]
+        if row["process"] == "stock":
+            assert row["stock"] and all(s["cut_length_mm"] > 0 for s in row["stock"])
+    assert not any("no route" in w for w in rep["warnings"])
+    expected_bed = [180.0] * 3 if name.endswith("small") else [250.0, 210.0, 220.0]
+    assert mf["printer_bed_mm"] == expected_bed
+
+
+def test_routes_of_the_published_parts(outputs):
+    proc = {n: {r["part"]: r["process"] for r in _report(outputs[n])["manufacturing"]["parts"]} for n in NAMES}
+    assert proc["seedmeter"]["hopper"] == "print"                   # 840 mm: printed in segments
+    assert proc["seedmeter"]["manifold_1"] == "stock"                # tube with 12 needles
+    assert proc["seedmeter"]["left/housing"] == "stock"              # a 260 mm ring, cut from tube
+    assert proc["seedmeter"]["left/sun_gear"] == "laser"
+    assert proc["planter"]["arm1/back_duckbill"] == "print"
+    assert proc["planter"]["carrier_plate"] == "laser"
+    assert proc["planter"]["plug_280/arm1"] == "context"
+    assert proc["pickup"]["finger_cylinder"] == "bought"
+    assert proc["pickup"]["arm"] == "laser"
+    assert proc["pickup"]["gripped_block"] == proc["pickup"]["tray"] == "context"
+
+
+def _print_files(out: Path) -> list[tuple[str, Path]]:
+    rows = _report(out)["manufacturing"]["parts"]
+    return [(r["part"], out / f) for r in rows if r["process"] == "print" for f in r["files"]]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_print_stls_lie_on_their_largest_flat_face_inside_the_bed(outputs, name):
+    out = outputs[name]
+    bed = _report(out)["manufacturing"]["printer_bed_mm"]
+    files = _print_files(out)
+    assert files
+    for part, path in files:
+        mesh = trimesh.load_mesh(path, process=True)
+        assert mesh.is_watertight and mesh.volume > 0, path
+        lo, hi = mesh.bounds
+        assert lo[2] == pytest.approx(0.0, abs=1e-6)
+        assert np.all(lo >= -1e-6) and np.all(hi <= np.asarray(bed) + 1e-6), (path, lo, hi)
+        areas = np.asarray(mesh.facets_area)
+        largest = np.nonzero(areas >= areas.max() * (1 - 1e-6))[0]      # a sheet's two faces tie
+        down = [k for k in largest if mesh.facets_normal[k][2] < -1 + 1e-9
+                and np.allclose(mesh.vertices[mesh.facets_boundary[k].ravel()][:, 2], 0.0, atol=1e-6)]
+        assert down, path
+
+
+def test_hopper_is_split_into_segments_joined_by_dowels(outputs, seedmeter_assembly):
+    for name, pieces in (("seedmeter", 4), ("seedmeter_small", 5)):
+        files = [p for part, p in _print_files(outputs[name]) if part == "hopper"]
+        assert len(files) == pieces
+        volumes = [trimesh.load_mesh(f).volume for f in files]
+        dowel_hole = math.pi * (3.2 / 2) ** 2 * 6.0
+        holes = 2 * 2 * (pieces - 1)
+        whole = seedmeter_assembly.part("hopper").volume
+        assert sum(volumes) == pytest.approx(whole - holes * dowel_hole, rel=2e-3)
+    bom = _bom(outputs["seedmeter_small"])
+    dowels = [r for r in bom if r["item"].startswith("steel dowel")]
+    assert dowels and int(dowels[0]["quantity"]) == 2 * 4
+
+
+@pytest.mark.skipif(shutil.which("prusa-slicer") is None, reason="prusa-slicer not installed")
+@pytest.mark.parametrize("name", NAMES)
+def test_prusaslicer_slices_every_print_stl_on_the_bed_cleanly(outputs, name, tmp_path):
+    out = outputs[name]
+    x, y, z = _report(out)["manufacturing"]["printer_bed_mm"]
+    for _, path in _print_files(out):
+        r = subprocess.run(["prusa-slicer", "--export-gcode", "--bed-shape", f"0x0,{x:g}x0,{x:g}x{y:g},0x{y:g}",
+                            "--max-print-height", f"{z:g}", "--output", str(tmp_path / "p.gcode"), str(path)],
+                           capture_output=True, text=True, timeout=300)
+        text = (r.stdout + r.stderr).lower()
+        assert r.returncode == 0, (path, r.stdout, r.stderr)
+        assert "warning" not in text and "error" not in text, (path, r.stdout, r.stderr)
+        assert (tmp_path / "p.gcode").stat().st_size > 0
+
+
+def _sheet_outlines(path: Path) -> list[shapely.Polygon]:
+    """The parts' outer outlines on a sheet DXF: the CUT contours not inside another."""
+    doc = ezdxf.readfile(path)
+    assert not doc.audit().has_errors
+    polys = []
+    for e in doc.modelspace().query("LWPOLYLINE CIRCLE"):
+        if e.dxf.layer != "CUT":
+            continue
+        if e.dxftype() == "CIRCLE":
+            polys.append(shapely.Point(e.dxf.center.x, e.dxf.center.y).buffer(e.dxf.radius, quad_segs=64))
+        else:
+            assert e.closed
+            pts = [(v.x, v.y) for v in ezdxf.path.make_path(e).flattening(0.01)]
+            polys.append(shapely.Polygon(pts).buffer(0))
+    outer = [p for i, p in enumerate(polys)
+             if not any(j != i and q.area > p.area and q.contains(p) for j, q in enumerate(polys))]
+    return outer
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_sheets_hold_every_laser_part_once_without_overlap(outputs, name):
+    out = outputs[name]
+    mf = _report(out)["manufacturing"]
+    laser = Counter(r["part"] for r in mf["parts"] if r["process"] == "laser")
+    on_sheets = Counter(p for s in mf["sheets"] for p in s["parts"])
+    assert on_sheets == laser
+    gap = mf["nesting_gap_mm"]
+    for s in mf["sheets"]:
+        w, h = s["size_mm"]
+        assert [w, h] == mf["sheet_mm"]
+        outlines = _sheet_outlines(out / s["path"])
+        assert len(outlines) == len(s["parts"])
+        for p in outlines:
+            x0, y0, x1, y1 = p.bounds
+            assert x0 >= gap - 1e-6 and y0 >= gap - 1e-6 and x1 <= w - gap + 1e-6 and y1 <= h - gap + 1e-6
+        for a, b in itertools.combinations(outlines, 2):
+            assert a.distance(b) >= gap - 0.02, s["path"]
+        used = sum(p.area for p in outlines)
+        assert 0 < s["utilisation"] <= used / (w * h) + 1e-6
+
+
+@pytest.mark.skipif(shutil.which("openscad") is None, reason="openscad not installed")
+def test_openscad_imports_every_sheet_without_warning(outputs, tmp_path):
+    for name in NAMES:
+        for s in _report(outputs[name])["manufacturing"]["sheets"]:
+            scad = tmp_path / "s.scad"
+            scad.write_text(f'linear_extrude(1) import("{outputs[name] / s["path"]}");\n')
+            r = subprocess.run(["openscad", "-o", str(tmp_path / "s.stl"), str(scad)], capture_output=True,
+                               text=True, timeout=300)
+            assert r.returncode == 0 and "WARNING" not in r.stderr, (s["path"], r.stderr)
+
+
+def _bom(out: Path) -> list[dict]:
+    with open(out / "bom.csv", newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_bom_counts_every_made_part(outputs, name):
+    out = outputs[name]
+    rows = _bom(out)
+    mf = _report(out)["manufacturing"]
+    for process in ("laser", "print", "bought"):
+        parts = [r["part"] for r in mf["parts"] if r["process"] == process]
+        in_bom = [p for r in rows if r["process"] == process for p in r["parts"].split()]
+        assert sorted(in_bom) == sorted(parts)
+        assert sum(int(r["quantity"]) for r in rows if r["process"] == process) == len(parts)
+    assert not any(r["process"] == "context" for r in rows)
+    assert "## Bill of materials" in (out / "report.md").read_text()
+
+
+def test_bom_lists_the_manifold_stock(seedmeter_out):
+    rows = {r["item"]: r for r in _bom(seedmeter_out)}
+    tube = rows["tube D24 x 2"]
+    assert tube["process"] == "stock" and int(tube["quantity"]) == 4 and "12 radial holes" in tube["size"]
+    assert int(rows["tube D12 x 1"]["quantity"]) == 48                 # the needles
+
+
+FREECAD_SCRIPT = """
+import json, sys, Part
+shape = Part.read(sys.argv[-2])
+json.dump({"solids": [s.Volume for s in shape.Solids], "valid": shape.isValid()}, open(sys.argv[-1], "w"))
+"""
+
+
+@pytest.mark.skipif(shutil.which("freecadcmd") is None, reason="freecad not installed")
+@pytest.mark.parametrize("name", ["seedmeter", "planter", "pickup"])
+def test_freecad_reads_the_step_with_one_solid_per_made_part(outputs, name, tmp_path):
+    out = outputs[name]
+    mf = _report(out)["manufacturing"]
+    made = [r["part"] for r in mf["parts"] if r["process"] in ("laser", "print", "stock")]
+    solids = mf["step_solids"]
+    assert [s["name"] for s in solids if s["name"] == s["part"]] == made
+    script = tmp_path / "read.py"
+    script.write_text(FREECAD_SCRIPT)
+    result = tmp_path / "r.json"
+    r = subprocess.run(["freecadcmd", str(script), "--pass", str(out / "assembly.step"), str(result)],
+                       capture_output=True, text=True, timeout=600)
+    if not result.exists():          # older freecadcmd runs the script with no arguments after it
+        code = FREECAD_SCRIPT.replace("sys.argv[-2]", repr(str(out / "assembly.step"))).replace(
+            "sys.argv[-1]", repr(str(result)))
+        script.write_text(code)
+        r = subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=600)
+    got = json.loads(result.read_text())
+    assert got["valid"], r.stdout
+    assert len(got["solids"]) == len(solids)
+    for s, vol in zip(solids, got["solids"]):
+        assert vol == pytest.approx(s["volume_mm3"], rel=5e-3), s["name"]
+    volume = {p["name"]: p["volume_mm3"] for p in _report(out)["parts"]}
+    for part in made:
+        pieces = [v for s, v in zip(solids, got["solids"]) if s["part"] == part]
+        assert sum(pieces) == pytest.approx(volume[part], rel=5e-3), part
+
+
+def test_step_is_ap214_with_true_circles_and_named_solids(outputs):
+    text = (outputs["pickup"] / "assembly.step").read_text()
+    assert "AUTOMOTIVE_DESIGN" in text and "CIRCLE(" in text and "'arm'" in text
+    gears = (outputs["planter"] / "assembly.step").read_text()
+    assert "B_SPLINE_CURVE_WITH_KNOTS" in gears
+
+
+@pytest.mark.parametrize("bad, key", [
+    ("printer_bed = [0.0, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed = [-250.0, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed = [nan, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed = [5.0, 5.0, 5.0]", "manufacturing.printer_bed"),
+    ("sheet = [inf, 400.0]", "manufacturing.sheet"),
+    ("sheet = [20.0, 20.0]", "manufacturing.sheet"),
+    ("nesting_gap = -1.0", "manufacturing.nesting_gap"),
+    ("materials = { spoke = \"steel\" }", "manufacturing.materials.spoke"),
+])
+def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, bad, key):
+    text = (TEMPLATES / "pickup.toml").read_text() + f"\n[manufacturing]\n{bad}\n"
+    src = tmp_path / "bad.toml"
+    src.write_text(text)
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "generate", str(src), "--out", str(out), "-q"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert key in r.stderr and "allowed" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+def test_gap_narrower_than_the_kerf_is_refused(tmp_path):
+    text = (TEMPLATES / "pickup.toml").read_text().replace("kerf = 0.0 ", "kerf = 0.2 ", 1)
+    text += "\n[manufacturing]\nnesting_gap = 0.1\n"
+    src = tmp_path / "bad.toml"
+    src.write_text(text)
+    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "check", str(src), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2 and "manufacturing.nesting_gap" in r.stderr, r.stderr
