@@ -7,6 +7,7 @@ import csv
 import itertools
 import json
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -26,10 +27,18 @@ from geomgen.pipeline import run
 SMALL = {"printer_bed": "[180.0, 180.0, 180.0]", "sheet": "[400.0, 300.0]"}
 
 
+def _set(text: str, key: str, value: str) -> str:
+    """The parameter text with ``key = value`` in place of the key's line (its comment kept)."""
+    new, n = re.subn(rf"^{key} = [^#\n]*", f"{key} = {value}  ", text, count=1, flags=re.M)
+    assert n == 1, key
+    return new
+
+
 def _small_copy(tmp: Path, name: str) -> Path:
     """The template with a 180 mm cube printer bed and a 400 x 300 mm sheet."""
     text = (TEMPLATES / f"{name}.toml").read_text()
-    text += "\n[manufacturing]\n" + "".join(f"{k} = {v}\n" for k, v in SMALL.items())
+    for k, v in SMALL.items():
+        text = _set(text, k, v)
     path = tmp / f"{name}_small.toml"
     path.write_text(text)
     return path
@@ -276,18 +285,18 @@ def test_step_is_ap214_with_true_circles_and_named_solids(outputs):
     assert "B_SPLINE_CURVE_WITH_KNOTS" in gears
 
 
-@pytest.mark.parametrize("bad, key", [
-    ("printer_bed = [0.0, 210.0, 220.0]", "manufacturing.printer_bed"),
-    ("printer_bed = [-250.0, 210.0, 220.0]", "manufacturing.printer_bed"),
-    ("printer_bed = [nan, 210.0, 220.0]", "manufacturing.printer_bed"),
-    ("printer_bed = [5.0, 5.0, 5.0]", "manufacturing.printer_bed"),
-    ("sheet = [inf, 400.0]", "manufacturing.sheet"),
-    ("sheet = [20.0, 20.0]", "manufacturing.sheet"),
-    ("nesting_gap = -1.0", "manufacturing.nesting_gap"),
-    ("materials = { spoke = \"steel\" }", "manufacturing.materials.spoke"),
+@pytest.mark.parametrize("setting, value, key", [
+    ("printer_bed", "[0.0, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed", "[-250.0, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed", "[nan, 210.0, 220.0]", "manufacturing.printer_bed"),
+    ("printer_bed", "[5.0, 5.0, 5.0]", "manufacturing.printer_bed"),
+    ("sheet", "[inf, 400.0]", "manufacturing.sheet"),
+    ("sheet", "[20.0, 20.0]", "manufacturing.sheet"),
+    ("nesting_gap", "-1.0", "manufacturing.nesting_gap"),
+    ("baffle", '"PETG"\nspoke = "steel"', "manufacturing.materials.spoke"),
 ])
-def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, bad, key):
-    text = (TEMPLATES / "pickup.toml").read_text() + f"\n[manufacturing]\n{bad}\n"
+def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, setting, value, key):
+    text = _set((TEMPLATES / "pickup.toml").read_text(), setting, value)
     src = tmp_path / "bad.toml"
     src.write_text(text)
     out = tmp_path / "o"
@@ -299,10 +308,25 @@ def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, bad, key)
 
 
 def test_gap_narrower_than_the_kerf_is_refused(tmp_path):
-    text = (TEMPLATES / "pickup.toml").read_text().replace("kerf = 0.0 ", "kerf = 0.2 ", 1)
-    text += "\n[manufacturing]\nnesting_gap = 0.1\n"
+    text = _set(_set((TEMPLATES / "pickup.toml").read_text(), "kerf", "0.2"), "nesting_gap", "0.1")
     src = tmp_path / "bad.toml"
     src.write_text(text)
     r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "check", str(src), "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 2 and "manufacturing.nesting_gap" in r.stderr, r.stderr
+
+
+def test_a_part_too_big_for_every_route_is_a_warning(tmp_path):
+    """330 mm duckbill sheets fit neither the bed nor a route: named in a warning, never left out."""
+    text = (TEMPLATES / "planter.toml").read_text().replace("L4 = 145.0 ", "L4 = 330.0 ", 1)
+    src = tmp_path / "long.toml"
+    src.write_text(text)
+    out = tmp_path / "o"
+    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "check", str(src), "--out", str(out), "--step", "10"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode in (0, 1), r.stderr
+    rep = _report(out)
+    rows = {row["part"]: row for row in rep["manufacturing"]["parts"]}
+    assert rows["arm1/back_duckbill"]["fits"] is False and "printer bed" in rows["arm1/back_duckbill"]["note"]
+    assert any(w.startswith("arm1/back_duckbill: no route") for w in rep["warnings"])
+    assert "arm1/back_duckbill: no route" in r.stderr

@@ -143,8 +143,26 @@ def _allowed(schema: type[BaseModel], loc: list[str]) -> str | None:
     info = _field_info(schema, loc)
     if info is None:
         return None
+    ann = info.annotation
+    if get_origin(ann) is tuple:                    # [x, y, z]: each element's own bounds
+        elements = get_args(ann)
+        metadata = [m for extra in get_args(elements[0])[1:] for m in getattr(extra, "metadata", [extra])]
+        text = f"{len(elements)} numbers, each " + " and ".join(_bounds(metadata))
+        return text + (f"; {info.description}" if info.description else "")
+    bounds = _bounds(info.metadata)
+    kind = ann.__name__ if isinstance(ann, type) else str(ann).replace("typing.", "")
+    if get_origin(ann) is not None and str(get_origin(ann)).endswith("Literal"):
+        kind = "one of " + ", ".join(repr(a) for a in get_args(ann))
+    text = kind + (" " + " and ".join(bounds) if bounds else "")
+    if info.description:
+        text += f"; {info.description}"
+    return text
+
+
+def _bounds(metadata: list[Any]) -> list[str]:
+    """Range constraints in words: ``> 0``, ``<= 10000``."""
     bounds = []
-    for meta in info.metadata:
+    for meta in metadata:
         if isinstance(meta, at.Gt):
             bounds.append(f"> {meta.gt:g}")
         elif isinstance(meta, at.Ge):
@@ -153,11 +171,4 @@ def _allowed(schema: type[BaseModel], loc: list[str]) -> str | None:
             bounds.append(f"< {meta.lt:g}")
         elif isinstance(meta, at.Le):
             bounds.append(f"<= {meta.le:g}")
-    ann = info.annotation
-    kind = ann.__name__ if isinstance(ann, type) else str(ann).replace("typing.", "")
-    if get_origin(ann) is not None and str(get_origin(ann)).endswith("Literal"):
-        kind = "one of " + ", ".join(repr(a) for a in get_args(ann))
-    text = kind + (" " + " and ".join(bounds) if bounds else "")
-    if info.description:
-        text += f"; {info.description}"
-    return text
+    return bounds

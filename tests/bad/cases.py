@@ -48,4 +48,10 @@ CASES = [
     ('kerf_closes_hole.toml', ['output.kerf']),
     ('cycle_overfull.toml', ['cycle.return_fraction', 'no time']),
     ('duplicate_key.toml', ['not valid TOML']),
+    ('bed_zero.toml', ['manufacturing.printer_bed', '> 0']),
+    ('bed_too_small.toml', ['manufacturing.printer_bed', 'smaller than every part', 'at least']),
+    ('sheet_negative.toml', ['manufacturing.sheet', '> 0']),
+    ('sheet_too_small.toml', ['manufacturing.sheet', 'takes none', 'at least']),
+    ('sheet_nan.toml', ['manufacturing.sheet', 'finite']),
+    ('material_unknown_family.toml', ['manufacturing.materials.spoke', 'baffle']),
 ]
