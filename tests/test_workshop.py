@@ -330,3 +330,38 @@ def test_a_part_too_big_for_every_route_is_a_warning(tmp_path):
     assert rows["arm1/back_duckbill"]["fits"] is False and "printer bed" in rows["arm1/back_duckbill"]["note"]
     assert any(w.startswith("arm1/back_duckbill: no route") for w in rep["warnings"])
     assert "arm1/back_duckbill: no route" in r.stderr
+
+
+def test_step_gear_flanks_are_b_splines_within_the_tolerance():
+    """The STEP wire of a gear (B-splines through the sampled flanks, true arcs) stays within
+    output.tolerance of the involute outline sampled 20 times finer."""
+    from OCP.BRepAdaptor import BRepAdaptor_Curve
+    from OCP.GeomAbs import GeomAbs_BSplineCurve, GeomAbs_Circle
+    from OCP.TopAbs import TopAbs_EDGE
+    from OCP.TopExp import TopExp_Explorer
+    from OCP.TopoDS import TopoDS
+
+    from geomgen.export.step import contour_wire
+    from geomgen.mechanisms.seedmeter import gear_specs
+    from geomgen.params import load_params
+    from geomgen.profiles.contour import discretize
+    from geomgen.profiles.gear import gear_outline
+
+    tol = 0.01
+    sun, _ = gear_specs(load_params(TEMPLATES / "seedmeter.toml"))
+    coarse, _ = gear_outline(sun, tol)
+    fine, _ = gear_outline(sun, tol / 20)
+    exact = shapely.LinearRing(discretize(fine, tol / 20))
+    kinds = Counter()
+    worst = 0.0
+    explorer = TopExp_Explorer(contour_wire(coarse), TopAbs_EDGE)
+    while explorer.More():
+        curve = BRepAdaptor_Curve(TopoDS.Edge(explorer.Current()))
+        kinds[curve.GetType()] += 1
+        for u in np.linspace(curve.FirstParameter(), curve.LastParameter(), 9):
+            p = curve.Value(float(u))
+            worst = max(worst, exact.distance(shapely.Point(p.X(), p.Y())))
+        explorer.Next()
+    assert kinds[GeomAbs_BSplineCurve] >= 2 * sun.z          # both flanks of every tooth
+    assert kinds[GeomAbs_Circle] >= sun.z                    # tip arcs
+    assert worst <= tol + tol / 20
