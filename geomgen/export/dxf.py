@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import contextlib
 from pathlib import Path
-from typing import Iterator
+from typing import Any, Callable, Iterator
 
 import ezdxf
+from ezdxf.layouts import Modelspace
 import numpy as np
 import shapely
 from matplotlib.font_manager import FontProperties
@@ -109,14 +110,14 @@ def _new_doc() -> ezdxf.document.Drawing:
     return doc
 
 
-def _placer(rotation_deg: float, offset: tuple[float, float]):
+def _placer(rotation_deg: float, offset: tuple[float, float]) -> Callable[[Any], np.ndarray]:
     """(n, 2) points -> the same turned counter-clockwise by ``rotation_deg`` about the origin, then moved."""
     a = np.radians(rotation_deg)
     rot = np.array([[np.cos(a), np.sin(a)], [-np.sin(a), np.cos(a)]])
     return lambda xy: np.asarray(xy, dtype=float) @ rot + np.asarray(offset, dtype=float)
 
 
-def add_profile(msp, profile: PlateProfile, label_profile: PlateProfile, *, tol: float,
+def add_profile(msp: Modelspace, profile: PlateProfile, label_profile: PlateProfile, *, tol: float,
                 rotation_deg: float = 0.0, offset: tuple[float, float] = (0.0, 0.0)) -> None:
     """Add a (kerf-offset) profile's cut contours and its label to a modelspace, placed rigidly.
 

@@ -32,7 +32,7 @@ from OCP.collections import List_TopoDS_Shape as TopTools_ListOfShape
 from OCP.TCollection import TCollection_ExtendedString
 from OCP.TDataStd import TDataStd_Name
 from OCP.TDocStd import TDocStd_Document
-from OCP.TopoDS import TopoDS_Shape
+from OCP.TopoDS import TopoDS_Edge, TopoDS_Shape, TopoDS_Wire
 from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
 from geomgen.mechanisms.assembly import Placement
@@ -88,7 +88,7 @@ def _breaks(contour: Contour) -> np.ndarray:
     return brk
 
 
-def _spline(points: list[np.ndarray]):
+def _spline(points: list[np.ndarray]) -> TopoDS_Edge:
     arr = TColgp_HArray1OfPnt(1, len(points))
     for i, p in enumerate(points, start=1):
         arr.SetValue(i, _pnt(p))
@@ -97,7 +97,7 @@ def _spline(points: list[np.ndarray]):
     return BRepBuilderAPI_MakeEdge(interp.Curve()).Edge()
 
 
-def contour_wire(contour: Contour):
+def contour_wire(contour: Contour) -> TopoDS_Wire:
     """The contour as an OpenCascade wire in z = 0: lines, true arcs and B-splines through sampled curves."""
     xy, bulge = contour.xy, contour.bulge
     n = len(xy)

@@ -6,6 +6,8 @@ import csv
 import io
 from pathlib import Path
 
+import trimesh
+
 from geomgen.export.dxf import write_sheet_dxf
 from geomgen.export.step import write_step
 from geomgen.export.stl import check_mesh
@@ -14,8 +16,6 @@ from geomgen.manufacturing.plan import Workshop
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.parts.shape import Rod, Shape, made_primitives
 from geomgen.parts.solid import shape_manifold
-
-import trimesh
 
 
 def write_print_stls(workshop: Workshop, folder: Path) -> dict[str, list[str]]:

@@ -46,6 +46,7 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
             row["parts"].append(part)
 
     dowels = 0
+    key: tuple
     for r in workshop.routes:
         part = assembly.part(r.part)
         files = files_of.get(r.part, [])

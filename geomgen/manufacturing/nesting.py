@@ -66,7 +66,7 @@ def placed_outline(outline: np.ndarray, rotation_deg: float, offset: tuple[float
 def _solve(items: list[NestItem], demand: dict[str, int], height: float, gap: float,
            evaluations: int) -> list[tuple[str, float, tuple[float, float]]]:
     """One sparrow run: (key, rotation, translation) of every copy in a strip ``height`` high."""
-    sp_items = [spyrrow.Item(it.key, [tuple(map(float, p)) for p in it.outline], demand=demand[it.key],
+    sp_items = [spyrrow.Item(it.key, [(float(p[0]), float(p[1])) for p in it.outline], demand=demand[it.key],
                              allowed_orientations=list(ORIENTATIONS))
                 for it in items if demand[it.key] > 0]
     instance = spyrrow.StripPackingInstance("sheet", strip_height=height, items=sp_items)

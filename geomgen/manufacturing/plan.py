@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import Any, Callable
 
 from geomgen.manufacturing.nesting import NestItem, Sheet, nest
 from geomgen.manufacturing.routes import Route, outline_polygon, route_parts
@@ -56,7 +57,8 @@ def laser_groups(assembly: Assembly, routes: tuple[Route, ...]) -> dict[tuple[st
                   for names in same.values()] for key, same in groups.items()}
 
 
-def plan_workshop(assembly: Assembly, params: Params, *, safe_name, nest_sheets: bool = True) -> Workshop:
+def plan_workshop(assembly: Assembly, params: Params, *, safe_name: Callable[[str], str],
+                  nest_sheets: bool = True) -> Workshop:
     """Route every part, and nest the laser parts on sheets.
 
     Args:
@@ -77,11 +79,17 @@ def plan_workshop(assembly: Assembly, params: Params, *, safe_name, nest_sheets:
         for (material, thickness), items in laser_groups(assembly, routes).items():
             nested = nest(items, mf.sheet, mf.nesting_gap, evaluations=mf.nesting_evaluations)
             for k, sheet in enumerate(nested, start=1):
-                area = sum(profile_area(assembly.part(pl.part).profile) for pl in sheet.placements)
+                area = sum(_area(assembly, pl.part) for pl in sheet.placements)
                 sheet = Sheet(sheet.size_mm, sheet.placements, area / (sheet.size_mm[0] * sheet.size_mm[1]))
                 path = f"sheets/{_slug(material)}_{thickness:g}mm_{k}.dxf"
                 sheets.append(NestedSheet(material, thickness, sheet, path))
     return Workshop(routes, print_files, tuple(sheets))
+
+
+def _area(assembly: Assembly, part: str) -> float:
+    profile = assembly.part(part).profile
+    assert profile is not None, part
+    return profile_area(profile)
 
 
 def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str, list[str]]) -> dict:
@@ -95,7 +103,7 @@ def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str
     mf = params.manufacturing
     parts = []
     for r in workshop.routes:
-        row = {"part": r.part, "process": r.process, "material": r.material, "thickness_mm": r.thickness_mm,
+        row: dict[str, Any] = {"part": r.part, "process": r.process, "material": r.material, "thickness_mm": r.thickness_mm,
                "quantity": r.quantity, "files": files_of.get(r.part, [])}
         if r.stock:
             row["stock"] = [{"item": s.item, "cut_length_mm": s.length_mm, "drilling": list(s.drilling)}

@@ -93,7 +93,7 @@ def lay_flat(mesh: trimesh.Trimesh, bed: tuple[float, float, float]) -> PrintPie
         v = v - np.array([(lo[0] + hi[0] - bed[0]) / 2.0, (lo[1] + hi[1] - bed[1]) / 2.0, lo[2]])
         faces = mesh.faces if np.linalg.det(down[:3, :3]) > 0 else mesh.faces[:, ::-1]
         placed = trimesh.Trimesh(vertices=v, faces=faces, process=False)
-        return PrintPiece(placed, tuple(float(s) for s in size),
+        return PrintPiece(placed, (float(size[0]), float(size[1]), float(size[2])),
                           rank == 0 or math.isclose(float(areas[k]), largest, rel_tol=1e-6))
     return None
 
@@ -111,7 +111,7 @@ def _dowel_points(prism: Prism, tol: float) -> list[tuple[float, float]]:
     xy = np.vstack([np.asarray(p.exterior.coords) for p in polys])
     d = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2)
     i, j = np.unravel_index(int(np.argmax(d)), d.shape)
-    return [tuple(map(float, xy[i])), tuple(map(float, xy[j]))]
+    return [(float(xy[i][0]), float(xy[i][1])), (float(xy[j][0]), float(xy[j][1]))]
 
 
 def _split_prism(prism: Prism, n: int, tol: float) -> tuple[list[m3d.Manifold], int]:

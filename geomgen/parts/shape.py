@@ -97,7 +97,11 @@ def frame_matrix(frame: Frame | None) -> np.ndarray:
 
 
 def _as_frame(m: np.ndarray) -> Frame:
-    return tuple(tuple(float(v) for v in row) for row in m[:3, :])
+    return tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in m[:3, :])
+
+
+def _vec3(v: np.ndarray) -> tuple[float, float, float]:
+    return float(v[0]), float(v[1]), float(v[2])
 
 
 def transformed(shape: Shape, m: np.ndarray) -> Shape:
@@ -114,11 +118,11 @@ def transformed(shape: Shape, m: np.ndarray) -> Shape:
         if isinstance(q, Prism):
             return replace(q, frame=_as_frame(m @ frame_matrix(q.frame)))
         if isinstance(q, Rod):
-            a, b = (tuple(float(v) for v in (r @ np.asarray(p) + m[:3, 3])) for p in (q.start, q.end))
+            a, b = (_vec3(r @ np.asarray(p) + m[:3, 3]) for p in (q.start, q.end))
             return replace(q, start=a, end=b)
         if not np.allclose(r, np.eye(3)):
             raise ValueError("a box moves by translations only")
-        lo, hi = (tuple(float(v) for v in np.asarray(p) + m[:3, 3]) for p in (q.lo, q.hi))
+        lo, hi = (_vec3(np.asarray(p) + m[:3, 3]) for p in (q.lo, q.hi))
         return replace(q, lo=lo, hi=hi)
 
     return Shape(tuple(move(q) for q in shape.add), tuple(move(q) for q in shape.cut))
