@@ -365,3 +365,14 @@ def test_step_gear_flanks_are_b_splines_within_the_tolerance():
     assert kinds[GeomAbs_BSplineCurve] >= 2 * sun.z          # both flanks of every tooth
     assert kinds[GeomAbs_Circle] >= sun.z                    # tip arcs
     assert worst <= tol + tol / 20
+
+
+def test_sheet_reports_the_corner_its_nest_uses(outputs):
+    for name in NAMES:
+        mf = _report(outputs[name])["manufacturing"]
+        for s in mf["sheets"]:
+            outlines = _sheet_outlines(outputs[name] / s["path"])
+            x1 = max(p.bounds[2] for p in outlines)
+            y1 = max(p.bounds[3] for p in outlines)
+            w, h = s["used_mm"]
+            assert x1 <= w + 1e-6 <= s["size_mm"][0] + 1e-6 and y1 <= h + 1e-6 <= s["size_mm"][1] + 1e-6

@@ -117,10 +117,12 @@ def _workshop_md(mf: dict[str, Any] | None) -> list[str]:
     out += [f"| {r['part']} | {r['process']} | {r['material']} | {_fmt(r['thickness_mm']) if r['thickness_mm'] else ''}"
             f" | {r.get('note', '')} |" for r in mf["parts"]]
     if mf["sheets"]:
-        out += ["", "## Nested sheets", "", "| sheet | material | thickness (mm) | parts | utilisation |",
-                "|---|---|---|---|---|"]
+        out += ["", "## Nested sheets", "",
+                "| sheet | material | thickness (mm) | parts | utilisation | nest uses (mm, the rest is offcut) |",
+                "|---|---|---|---|---|---|"]
         out += [f"| `{s['path']}` | {s['material']} | {s['thickness_mm']:g} | {len(s['parts'])} | "
-                f"{100 * s['utilisation']:.1f} % |" for s in mf["sheets"]]
+                f"{100 * s['utilisation']:.1f} % | {s['used_mm'][0]:.0f} x {s['used_mm'][1]:.0f} |"
+                for s in mf["sheets"]]
     return out + [""]
 
 

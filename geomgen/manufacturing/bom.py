@@ -12,7 +12,8 @@ import numpy as np
 
 from geomgen.manufacturing.plan import Workshop
 from geomgen.manufacturing.printing import ALIGN_PIN_D, ALIGN_PIN_DEPTH
-from geomgen.manufacturing.routes import DEFAULT_MATERIALS, outline_polygon
+from geomgen.manufacturing.routes import DEFAULT_MATERIALS, OUTLINE_TOL
+from geomgen.profiles.contour import discretize
 from geomgen.mechanisms.assembly import Assembly
 
 COLUMNS = ("item", "process", "material", "size", "quantity", "files", "parts")
@@ -51,7 +52,8 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
         part = assembly.part(r.part)
         files = files_of.get(r.part, [])
         if r.process == "laser":
-            ext = np.ptp(outline_polygon(part), axis=0)
+            assert part.profile is not None
+            ext = np.ptp(discretize(part.profile.outer, OUTLINE_TOL), axis=0)
             size = f"{r.thickness_mm:g} mm sheet, {_size(ext)} mm"
             key = ("laser", r.material, r.thickness_mm, round(part.volume, 1), tuple(np.round(np.sort(ext), 2)))
             add(key, _item_name(r.part), "laser", r.material, size, r.part, files)

@@ -49,11 +49,13 @@ class Placement:
 
 @dataclass(frozen=True)
 class Sheet:
-    """One nested sheet: its size (mm), placements, and the share of its area the parts take."""
+    """One nested sheet: its size (mm), placements, the share of its area the parts take, and the
+    corner of it the nest uses, from (0, 0) with the edge gap (mm): the rest is offcut."""
 
     size_mm: tuple[float, float]
     placements: tuple[Placement, ...]
     utilisation: float
+    used_mm: tuple[float, float]
 
 
 def placed_outline(outline: np.ndarray, rotation_deg: float, offset: tuple[float, float]) -> np.ndarray:
@@ -110,5 +112,7 @@ def nest(items: list[NestItem], sheet: tuple[float, float], gap: float, *, evalu
             name = left[key].pop(0)
             placements.append(Placement(name, key, rot, (off[0] + gap, off[1] + gap)))
             area += shapely.Polygon(xy).area
-        sheets.append(Sheet((float(sheet[0]), float(sheet[1])), tuple(placements), area / (sheet[0] * sheet[1])))
+        corner = np.vstack([xy for *_, xy in keep]).max(axis=0) + 2.0 * gap
+        sheets.append(Sheet((float(sheet[0]), float(sheet[1])), tuple(placements), area / (sheet[0] * sheet[1]),
+                            (float(min(corner[0], sheet[0])), float(min(corner[1], sheet[1])))))
     return sheets

@@ -80,7 +80,8 @@ def plan_workshop(assembly: Assembly, params: Params, *, safe_name: Callable[[st
             nested = nest(items, mf.sheet, mf.nesting_gap, evaluations=mf.nesting_evaluations)
             for k, sheet in enumerate(nested, start=1):
                 area = sum(_area(assembly, pl.part) for pl in sheet.placements)
-                sheet = Sheet(sheet.size_mm, sheet.placements, area / (sheet.size_mm[0] * sheet.size_mm[1]))
+                sheet = Sheet(sheet.size_mm, sheet.placements, area / (sheet.size_mm[0] * sheet.size_mm[1]),
+                              sheet.used_mm)
                 path = f"sheets/{_slug(material)}_{thickness:g}mm_{k}.dxf"
                 sheets.append(NestedSheet(material, thickness, sheet, path))
     return Workshop(routes, print_files, tuple(sheets))
@@ -120,6 +121,7 @@ def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str
         parts.append(row)
     sheets = [{"path": s.path, "material": s.material, "thickness_mm": s.thickness_mm,
                "size_mm": list(s.sheet.size_mm), "utilisation": s.sheet.utilisation,
+               "used_mm": list(s.sheet.used_mm),
                "parts": [p.part for p in s.sheet.placements]} for s in workshop.sheets]
     return {"printer_bed_mm": list(mf.printer_bed), "sheet_mm": list(mf.sheet), "nesting_gap_mm": mf.nesting_gap,
             "nesting_evaluations": mf.nesting_evaluations, "parts": parts, "sheets": sheets}
