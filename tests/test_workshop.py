@@ -256,7 +256,7 @@ def test_freecad_reads_the_step_with_one_solid_per_made_part(outputs, name, tmp_
     mf = _report(out)["manufacturing"]
     made = [r["part"] for r in mf["parts"] if r["process"] in ("laser", "print", "stock")]
     solids = mf["step_solids"]
-    assert [s["name"] for s in solids if s["name"] == s["part"]] == made
+    assert [s["name"] for s in solids] == made
     script = tmp_path / "read.py"
     script.write_text(FREECAD_SCRIPT)
     result = tmp_path / "r.json"
@@ -273,9 +273,8 @@ def test_freecad_reads_the_step_with_one_solid_per_made_part(outputs, name, tmp_
     for s, vol in zip(solids, got["solids"]):
         assert vol == pytest.approx(s["volume_mm3"], rel=5e-3), s["name"]
     volume = {p["name"]: p["volume_mm3"] for p in _report(out)["parts"]}
-    for part in made:
-        pieces = [v for s, v in zip(solids, got["solids"]) if s["part"] == part]
-        assert sum(pieces) == pytest.approx(volume[part], rel=5e-3), part
+    for part, vol in zip(made, got["solids"]):
+        assert vol == pytest.approx(volume[part], rel=5e-3), part
 
 
 def test_step_is_ap214_with_true_circles_and_named_solids(outputs):

@@ -32,6 +32,8 @@ from OCP.collections import List_TopoDS_Shape as TopTools_ListOfShape
 from OCP.TCollection import TCollection_ExtendedString
 from OCP.TDataStd import TDataStd_Name
 from OCP.TDocStd import TDocStd_Document
+from OCP.TopAbs import TopAbs_SOLID
+from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS_Edge, TopoDS_Shape, TopoDS_Wire
 from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
@@ -198,6 +200,15 @@ def placed(solid: TopoDS_Shape, placement: Placement) -> TopoDS_Shape:
     return _moved(solid, t)
 
 
+def _count_solids(shape: TopoDS_Shape) -> int:
+    explorer = TopExp_Explorer(shape, TopAbs_SOLID)
+    n = 0
+    while explorer.More():
+        n += 1
+        explorer.Next()
+    return n
+
+
 _TIMESTAMP = re.compile(rb"(FILE_NAME\('[^']*',')[^']*(')")
 
 
@@ -217,6 +228,8 @@ def write_step(parts: list[tuple[str, Shape, Placement]], path: Path) -> None:
     for name, shape, placement in parts:
         if id(shape) not in built:
             built[id(shape)] = shape_solid(shape)
+            if _count_solids(built[id(shape)]) != 1:
+                raise ValueError(f"{name}: its shape is not one connected solid")
         label = tool.AddShape(placed(built[id(shape)], placement), False)
         TDataStd_Name.Set_s(label, TCollection_ExtendedString(name))
     Interface_Static.SetCVal_s("write.step.schema", "AP214IS")

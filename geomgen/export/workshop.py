@@ -14,8 +14,7 @@ from geomgen.export.stl import check_mesh
 from geomgen.manufacturing.bom import COLUMNS
 from geomgen.manufacturing.plan import Workshop
 from geomgen.mechanisms.assembly import Assembly
-from geomgen.parts.shape import Rod, Shape, made_primitives
-from geomgen.parts.solid import shape_manifold
+from geomgen.parts.shape import Shape
 
 
 def write_print_stls(workshop: Workshop, folder: Path) -> dict[str, list[str]]:
@@ -55,33 +54,19 @@ def write_bom_csv(rows: list[dict], path: Path) -> None:
 
 
 def step_solids(assembly: Assembly, workshop: Workshop) -> list[tuple[str, Shape]]:
-    """(name, shape) of each solid of the STEP assembly: every made part's own body, then each
-    piece of stock fitted to it (a pin in a plate) as a solid of its own, named ``<part>/pin_<k>``."""
+    """(name, exact shape) of each made part (laser, print, stock), in the assembly's order;
+    steel pins pressed into a plate are part of its solid."""
     out: list[tuple[str, Shape]] = []
     for r in workshop.routes:
-        if r.process not in ("laser", "print", "stock"):
-            continue
-        shape = assembly.part(r.part).shape
-        assert shape is not None
-        body = shape if r.process == "stock" else made_primitives(shape)
-        out.append((r.part, body))
-        if r.process != "stock":
-            extras = [q for q in shape.add if q.stock is not None]
-            out += [(f"{r.part}/{'pin' if isinstance(q, Rod) else 'piece'}_{k}", Shape((q,)))
-                    for k, q in enumerate(extras, start=1)]
+        if r.process in ("laser", "print", "stock"):
+            shape = assembly.part(r.part).shape
+            assert shape is not None
+            out.append((r.part, shape))
     return out
 
 
 def write_assembly_step(assembly: Assembly, solids: list[tuple[str, Shape]], path: Path) -> list[dict]:
-    """Write ``assembly.step``; returns ``{name, part, volume_mm3}`` of each solid (of its mesh, mm^3)."""
+    """Write ``assembly.step``; returns ``{name, volume_mm3}`` of each solid (of the part's mesh, mm^3)."""
     placements = assembly.placements
-    items = []
-    rows = []
-    for name, shape in solids:
-        part = name if name in placements else name.rsplit("/", 1)[0]
-        items.append((name, shape, placements[part]))
-        whole = assembly.part(part)
-        volume = whole.volume if shape is whole.shape else float(shape_manifold(shape, whole.tol or 0.01).volume())
-        rows.append({"name": name, "part": part, "volume_mm3": volume})
-    write_step(items, path)
-    return rows
+    write_step([(name, shape, placements[name]) for name, shape in solids], path)
+    return [{"name": name, "volume_mm3": assembly.part(name).volume} for name, _ in solids]

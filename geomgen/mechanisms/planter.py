@@ -208,7 +208,9 @@ def build(p: PlanterParams) -> Assembly:
     E0 = tuple(kin.pin_E(g, np.zeros(1))[0])
     F0 = (C[0] - g.L2 * math.cos(g.alpha), C[1] + g.L2 * math.sin(g.alpha))
     arm_poly = _hull([(0.0, 0.0), C, D], 12.0)
-    arm_plate = _plate("arm_plate", arm_poly, [Circle(0.0, 0.0, pin_r + 2.0), Circle(*C, pin_r), Circle(*D, pin_r)],
+    # the pivot pins C and D are pressed into the arm plate: their bores are the pins' own diameter
+    press_r = dk.pin_diameter / 2.0
+    arm_plate = _plate("arm_plate", arm_poly, [Circle(0.0, 0.0, pin_r + 2.0), Circle(*C, press_r), Circle(*D, press_r)],
                        dk.plate_thickness, tol, (0.5, 0.5, 0.5), "plate", "arm_plate")
     cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
                         np.zeros(len(cam.working)))
@@ -244,6 +246,9 @@ def build(p: PlanterParams) -> Assembly:
     pivots = [_pin(x, y, z_arm[0], z_front[1], dk.pin_diameter, tol) for x, y in (C, D)]
     arm_body = _merge("arm", [_shift_z(arm_plate, z_arm[0]), *pivots], "arm", (0.5, 0.5, 0.5),
                       profile=arm_plate.profile, thickness=arm_plate.thickness)
+    # pin E stands in the back lever plate (it drives the front plate's slot)
+    lever = _merge("back_duckbill_plate", [_shift_z(back_plate, z_back[0]), pin], "plate", back_plate.color,
+                   profile=back_plate.profile, thickness=back_plate.thickness)
     arm_parts = {}
     for k in (1, 2):
         col = ARM_COLORS[k - 1]
@@ -251,9 +256,9 @@ def build(p: PlanterParams) -> Assembly:
             "arm_plate": replace(arm_body, name=f"arm{k}/arm_plate", color=col),
             "cam": replace(_shift_z(cam_part, z_cam[0]), name=f"arm{k}/cam"),
             "push_rod": replace(_shift_z(rod, z_cam[0]), name=f"arm{k}/push_rod"),
-            "back_duckbill_plate": replace(_shift_z(back_plate, z_back[0]), name=f"arm{k}/back_duckbill_plate"),
+            "back_duckbill_plate": replace(lever, name=f"arm{k}/back_duckbill_plate"),
             "front_duckbill_plate": replace(_shift_z(front_plate, z_front[0]), name=f"arm{k}/front_duckbill_plate"),
-            "back_duckbill": _merge(f"arm{k}/back_duckbill", [_shift_z(back_sheet, z_sheet[0]), pin], "duckbill", col),
+            "back_duckbill": replace(_shift_z(back_sheet, z_sheet[0]), name=f"arm{k}/back_duckbill", color=col),
             "front_duckbill": replace(_shift_z(front_sheet, z_sheet[0]), name=f"arm{k}/front_duckbill", color=col),
         }
         parts += list(arm_parts[k].values())
