@@ -194,28 +194,25 @@ def _plots(assembly: Assembly, params: Params, tol: float) -> list[tuple[str, st
              lambda path: plot_pickup_path(a, p, path))]
 
 
+Record = Callable[[str, str, str], None]
+"""record(path relative to the output folder, kind, part name) lists a written file in the report."""
+
+
 def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Workshop, *,
-                    formats: tuple[str, ...], progress: Progress, record) -> dict[str, list[str]]:
-    """Print-ready STLs, nested sheets and the STEP assembly; returns part -> its workshop files."""
-    files_of: dict[str, list[str]] = {}
+                    formats: tuple[str, ...], progress: Progress, record: Record) -> list[dict]:
+    """Print-ready STLs, nested sheets and the STEP assembly; returns the STEP's solids."""
     if "stl" in formats:
         progress("print-ready STL")
         for part, rels in write_print_stls(workshop, tmp).items():
             for rel in rels:
                 record(rel, "print", part)
-            files_of.setdefault(part, []).extend(rels)
     if "dxf" in formats:
-        for part in assembly.parts:
-            if part.dxf:
-                files_of.setdefault(part.name, []).append(f"dxf/{safe_name(part.name)}.dxf")
         progress("nested sheets")
         write_sheets(assembly, workshop, tmp, kerf=params.output.kerf, tol=params.output.tolerance)
         for s in workshop.sheets:
             record(s.path, "sheet", "")
-    return files_of
-
-
-def _write_step(assembly: Assembly, tmp: Path, workshop: Workshop, progress: Progress, record) -> list[dict]:
+    if "step" not in formats:
+        return []
     progress("STEP assembly")
     rows = write_assembly_step(assembly, step_solids(assembly, workshop), tmp / "assembly.step")
     record("assembly.step", "step", "")
@@ -252,8 +249,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         rel = f"{assembly.mechanism}.usda"
         write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
         record(rel, "usd", "")
-    files_of = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress, record=record)
-    step_rows = _write_step(assembly, tmp, workshop, progress, record) if "step" in formats else []
+    step_rows = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress, record=record)
     images = []
     progress("plots")
     for name, title, draw in _plots(assembly, params, tol):
@@ -269,10 +265,12 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     data = report_data(assembly, params.model_dump(mode="json"), source, files,
                        interference=summary(results, phases))
     data["warnings"] += unrouted_warnings(workshop)
-    data["manufacturing"] = manufacturing_section(workshop, params, files_of)
-    data["manufacturing"]["step_solids"] = step_rows
+    files_of: dict[str, list[str]] = {}                 # what the workshop makes each part from
+    for f in files:
+        if f["kind"] in ("dxf", "print"):
+            files_of.setdefault(f["part"], []).append(f["path"])
     bom = bom_rows(assembly, workshop, files_of)
-    data["manufacturing"]["bom"] = bom
+    data["manufacturing"] = manufacturing_section(workshop, params, files_of, bom=bom, step_solids=step_rows)
     if formats:                                   # generate; check writes the report alone
         write_bom_csv(bom, tmp / "bom.csv")
         record("bom.csv", "bom", "")

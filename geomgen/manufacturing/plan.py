@@ -93,13 +93,16 @@ def _area(assembly: Assembly, part: str) -> float:
     return profile_area(profile)
 
 
-def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str, list[str]]) -> dict:
+def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str, list[str]], *,
+                          bom: list[dict], step_solids: list[dict]) -> dict:
     """The ``manufacturing`` block of report.json.
 
     Args:
         workshop: the plan.
         params: the parameters (bed, sheet, gap).
-        files_of: part name -> the files written for it (relative to the report folder).
+        files_of: part name -> the files it is made from (relative to the report folder).
+        bom: the bill of materials rows.
+        step_solids: ``{name, volume_mm3}`` of each solid in ``assembly.step`` (empty if none was written).
     """
     mf = params.manufacturing
     parts = []
@@ -124,7 +127,8 @@ def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str
                "used_mm": list(s.sheet.used_mm),
                "parts": [p.part for p in s.sheet.placements]} for s in workshop.sheets]
     return {"printer_bed_mm": list(mf.printer_bed), "sheet_mm": list(mf.sheet), "nesting_gap_mm": mf.nesting_gap,
-            "nesting_evaluations": mf.nesting_evaluations, "parts": parts, "sheets": sheets}
+            "nesting_evaluations": mf.nesting_evaluations, "parts": parts, "sheets": sheets, "bom": bom,
+            "step_solids": step_solids}
 
 
 def unrouted_warnings(workshop: Workshop) -> list[str]:
