@@ -1,7 +1,9 @@
 """The geomgen command line: generate, check, templates, new.
 
 Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written;
-3 internal error (a bug in geomgen), nothing written.
+3 internal error (a bug in geomgen), nothing written; 4 the output cannot be written (no
+space left, a read-only file system, no permission, the output folder's parent missing),
+nothing changed.
 """
 
 from __future__ import annotations
@@ -12,9 +14,10 @@ import traceback
 from pathlib import Path
 
 from geomgen import __version__
+from geomgen.export.oserrors import WriteError
 from geomgen.params import ParamError
 
-EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
 
 
 def templates_dir() -> Path:
@@ -57,6 +60,10 @@ class _Progress:
             sys.stderr.flush()
 
 
+def _default_out(params: Path) -> Path:
+    return Path("out") / Path(params).stem
+
+
 def _formats(text: str) -> tuple[str, ...]:
     from geomgen.pipeline import FORMATS
     items = tuple(dict.fromkeys(s.strip().lower() for s in text.split(",") if s.strip()))
@@ -82,7 +89,9 @@ def _parser() -> argparse.ArgumentParser:
         prog="geomgen",
         description="Turn a mechanism parameter file into STL, DXF and USD files and a report.",
         epilog="Exit status: 0 done and clear, 1 interference found, 2 invalid input (nothing written), "
-               "3 internal error.")
+               "3 internal error (a bug in geomgen), 4 the output cannot be written: no space left, a "
+               "read-only file system, no permission, or the output folder's parent missing (nothing "
+               "changed; the previous output is kept).")
     ap.add_argument("--version", action="version", version=f"geomgen {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
@@ -141,6 +150,12 @@ def main(argv: list[str] | None = None) -> int:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)
         return EXIT_INVALID
+    except WriteError as exc:
+        progress.done()
+        kept = "the previous output is kept" if (args.out or _default_out(args.params)).exists() \
+            else "nothing was written"
+        print(f"geomgen: error: {exc} (nothing was changed; {kept})", file=sys.stderr)
+        return EXIT_ENVIRONMENT
     except Exception:     # not 1: that status means interference
         progress.done()
         traceback.print_exc()

@@ -14,6 +14,7 @@ import numpy as np
 from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_pickup_path,
                                   plot_planter_paths, plot_seedmeter_paths)
 from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
+from geomgen.export.oserrors import WriteError, write_error
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
 from geomgen.export.usd import write_usd
@@ -90,6 +91,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
 
     Raises:
         ParamError: invalid input; nothing is written.
+        WriteError: the output folder cannot be written (no space, read-only, no permission,
+            its parent missing); nothing is changed.
     """
     progress("reading parameters")
     params = load_params(params_path)
@@ -103,6 +106,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         folder.check_target(target, force=force)
     except ParamError as exc:
         raise exc.with_file(name) from None
+    if out_dir is not None:                 # out/ is made when missing; a folder the user names is not
+        _check_parent(target)
     step = float(step_deg if step_deg is not None else params.output.sweep_step)
     _check_effort(assembly, step, name)
     if "dxf" in formats and not report_only:
@@ -122,6 +127,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         tmp = folder.begin(target, force=force)
     except ParamError as exc:
         raise exc.with_file(name) from None
+    except OSError as exc:
+        raise _environment(exc, None, target, placing=True) from None
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                             source=Path(params_path).name, progress=progress,
@@ -130,10 +137,31 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     except ParamError as exc:
         folder.abort(tmp)
         raise exc.with_file(name) from None
+    except OSError as exc:
+        folder.abort(tmp)
+        raise _environment(exc, tmp, target) from None
     except BaseException:
         folder.abort(tmp)
         raise
     return Result(target, report)
+
+
+def _check_parent(target: Path) -> None:
+    """The folder holding ``target`` must exist and be a folder.
+
+    Raises:
+        WriteError: it is missing or a file.
+    """
+    parent = target.parent
+    if not parent.exists():
+        raise WriteError(str(target), f"its parent folder {parent} does not exist")
+    if not parent.is_dir():
+        raise WriteError(str(target), f"{parent} is not a folder")
+
+
+def _environment(exc: OSError, tmp: Path | None, target: Path, *, placing: bool = False) -> BaseException:
+    """The ``WriteError`` for an error of the environment; the error itself when it is a bug."""
+    return write_error(exc, tmp=tmp, target=target, placing=placing) or exc
 
 
 MAX_SWEEP_CHECKS = 3_000_000

@@ -21,6 +21,7 @@ import shapely
 from matplotlib.font_manager import FontProperties
 from matplotlib.textpath import TextPath
 
+from geomgen.export.oserrors import writing
 from geomgen.profiles.contour import Contour, PlateProfile, as_circle, circle_contour, discretize, split_arcs
 
 CUT = "CUT"
@@ -155,7 +156,7 @@ def _save(doc: ezdxf.document.Drawing, path: Path) -> None:
     auditor = doc.audit()
     if auditor.has_errors:
         raise ValueError(f"{path.name}: ezdxf audit found {len(auditor.errors)} errors")
-    with open(path, "wt", encoding="utf-8", newline="\n") as fh:
+    with writing(path), open(path, "wt", encoding="utf-8", newline="\n") as fh:
         doc.write(fh)
 
 

@@ -16,6 +16,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from geomgen.export.oserrors import write_text
 from geomgen.params.errors import ParamError
 
 MARKER = ".geomgen"
@@ -117,8 +118,7 @@ def commit(tmp: Path, target: Path, written: list[str]) -> None:
             dest = tmp / rel
             dest.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(path, dest)                      # the user's file, carried over
-    (tmp / MARKER).write_text(json.dumps({"written_by": "geomgen", "files": sorted(written)}, indent=1) + "\n",
-                              encoding="utf-8")
+    write_text(tmp / MARKER, json.dumps({"written_by": "geomgen", "files": sorted(written)}, indent=1) + "\n")
     os.chmod(tmp, 0o755)
     if not target.exists():
         tmp.rename(target)

@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import shapely  # noqa: E402
 
+from geomgen.export.oserrors import writing  # noqa: E402
 from geomgen.mechanisms.assembly import Assembly  # noqa: E402
 from geomgen.profiles.contour import discretize  # noqa: E402
 
@@ -55,7 +56,8 @@ def plot_gear_mesh(assembly: Assembly, gear_a: str, gear_b: str, path: Path, *,
             ax.set_title(f"{gear_a} meshing {gear_b}")
             ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=110, metadata=_PNG_META)
     plt.close(fig)
 
 
@@ -113,7 +115,8 @@ def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     fig.tight_layout()
-    fig.savefig(path, dpi=100, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=100, metadata=_PNG_META)
     plt.close(fig)
 
 
@@ -132,7 +135,8 @@ def plot_clearances(curves: dict, path: Path) -> None:
     ax.legend(fontsize=7, loc="best")
     ax.grid(True, lw=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=100, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=100, metadata=_PNG_META)
     plt.close(fig)
 
 
@@ -156,7 +160,8 @@ def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
         ax.set_ylabel("y (mm)")
         ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=90, metadata=_PNG_META)
     plt.close(fig)
 
 
@@ -183,7 +188,8 @@ def plot_cam(assembly: Assembly, path: Path) -> None:
     axes[2].legend(fontsize=8)
     axes[2].set_title("cam (arm frame at phase 0)")
     fig.tight_layout()
-    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=90, metadata=_PNG_META)
     plt.close(fig)
 
 
@@ -212,5 +218,6 @@ def plot_pickup_path(assembly: Assembly, params, path: Path) -> None:
     ax.legend(fontsize=8)
     ax.set_title("pick-up device: crank (black), follower (blue), arm (green)")
     fig.tight_layout()
-    fig.savefig(path, dpi=90, metadata=_PNG_META)
+    with writing(path):
+        fig.savefig(path, dpi=90, metadata=_PNG_META)
     plt.close(fig)

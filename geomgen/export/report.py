@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from geomgen import __version__
+from geomgen.export.oserrors import write_text
 from geomgen.mechanisms.assembly import Assembly
 
 
@@ -58,7 +59,7 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
 
 def write_report_json(data: dict[str, Any], path: Path) -> None:
     """Write ``data`` as indented JSON with a final newline (stable key order)."""
-    path.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    write_text(path, json.dumps(data, indent=2, allow_nan=False) + "\n")
 
 
 def _fmt(v: Any) -> str:
@@ -209,4 +210,4 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
     out.append("")
     for title, rel in images:
         out += [f"## {title}", "", f"![{title}]({rel})", ""]
-    path.write_text("\n".join(out), encoding="utf-8")
+    write_text(path, "\n".join(out))

@@ -7,13 +7,9 @@ samples, which lie on the true curve, so it stays within the chordal tolerance.
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
 import re
-import sys
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
@@ -37,6 +33,7 @@ from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS_Edge, TopoDS_Shape, TopoDS_Wire
 from OCP.XCAFDoc import XCAFDoc_DocumentTool
 
+from geomgen.export.oserrors import probe, quiet, write_bytes
 from geomgen.mechanisms.assembly import Placement
 from geomgen.parts.shape import Box, Primitive, Prism, Rod, Shape
 from geomgen.profiles.contour import Contour, bulge_arc
@@ -47,21 +44,6 @@ LENGTH_RATIO = 4.0
 """Neighbouring chords whose lengths differ more than this belong to different curves."""
 MAX_RUN = 64
 """Chords per B-spline at most: a long sampled curve is split into several (a closed cam into at least 4)."""
-
-
-@contextlib.contextmanager
-def _quiet_stdout() -> Iterator[None]:
-    """OpenCascade prints transfer statistics on the process's stdout: send them to /dev/null."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(devnull)
 
 
 def _pnt(xy: np.ndarray, z: float = 0.0) -> gp_Pnt:
@@ -221,6 +203,7 @@ def write_step(parts: list[tuple[str, Shape, Placement]], path: Path) -> None:
 
     Raises:
         ValueError: OpenCascade could not build or write a solid.
+        OSError: the file could not be written (no space, a read-only file system, no permission).
     """
     doc = TDocStd_Document(TCollection_ExtendedString("geomgen"))
     tool = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
@@ -237,10 +220,14 @@ def write_step(parts: list[tuple[str, Shape, Placement]], path: Path) -> None:
     writer = STEPCAFControl_Writer()
     writer.SetNameMode(True)
     tmp = path.with_name(path.name + ".part")
-    with _quiet_stdout():
+    with quiet(1, 2):                    # OpenCascade prints its transfer statistics on stdout
         ok = writer.Transfer(doc, STEPControl_AsIs) and writer.Write(str(tmp)) == IFSelect_RetDone
     if not ok:
+        tmp.unlink(missing_ok=True)
+        cause = probe(path)              # OpenCascade says only that it failed
+        if cause is not None:
+            raise cause
         raise ValueError(f"{path.name}: OpenCascade could not write the STEP file")
     data = _TIMESTAMP.sub(rb"\g<1>2000-01-01T00:00:00\g<2>", tmp.read_bytes(), count=1)
     tmp.unlink()
-    path.write_bytes(data)
+    write_bytes(path, data)

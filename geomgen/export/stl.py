@@ -6,6 +6,7 @@ from pathlib import Path
 
 import trimesh
 
+from geomgen.export.oserrors import write_bytes
 from geomgen.parts.solid import Part
 
 
@@ -28,4 +29,4 @@ def write_stl(part: Part, path: Path) -> None:
     """Write ``part`` to ``path`` as binary STL in mm, after checking the mesh."""
     mesh = part_mesh(part)
     check_mesh(mesh, part.name)
-    path.write_bytes(trimesh.exchange.stl.export_stl(mesh))
+    write_bytes(path, trimesh.exchange.stl.export_stl(mesh))

@@ -12,7 +12,9 @@ import re
 from pathlib import Path
 
 import numpy as np
-from pxr import Gf, Usd, UsdGeom, UsdValidation, Vt
+from pxr import Gf, Tf, Usd, UsdGeom, UsdValidation, Vt
+
+from geomgen.export.oserrors import from_message, quiet
 
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.units import METERS_PER_UNIT
@@ -138,9 +140,18 @@ def write_usd(assembly: Assembly, path: Path, **options) -> None:
 
     Raises:
         ValueError: a USD validator reports an error.
+        OSError: the file could not be written (no space, a read-only file system, no permission).
     """
-    stage = build_stage(assembly, path, **options)
-    errors = validation_errors(stage)
+    try:
+        with quiet(2):                 # USD's Tf diagnostics: one line per failed buffer flush
+            stage = build_stage(assembly, path, **options)
+            errors = validation_errors(stage)
+            if not errors:
+                stage.GetRootLayer().Save()
+    except Tf.ErrorException as exc:
+        cause = from_message(str(exc), path)
+        if cause is None:
+            raise
+        raise cause from None
     if errors:
         raise ValueError(f"{path.name}: USD validation errors: {'; '.join(errors[:5])}")
-    stage.GetRootLayer().Save()

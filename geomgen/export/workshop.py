@@ -9,6 +9,7 @@ from pathlib import Path
 import trimesh
 
 from geomgen.export.dxf import write_sheet_dxf
+from geomgen.export.oserrors import write_bytes, write_text
 from geomgen.export.step import write_step
 from geomgen.export.stl import check_mesh
 from geomgen.manufacturing.bom import COLUMNS
@@ -26,7 +27,7 @@ def write_print_stls(workshop: Workshop, folder: Path) -> dict[str, list[str]]:
         (folder / "print").mkdir(exist_ok=True)
         for piece, rel in zip(r.printed.pieces, workshop.print_files[r.part]):
             check_mesh(piece.mesh, rel)
-            (folder / rel).write_bytes(trimesh.exchange.stl.export_stl(piece.mesh))
+            write_bytes(folder / rel, trimesh.exchange.stl.export_stl(piece.mesh))
             written.setdefault(r.part, []).append(rel)
     return written
 
@@ -50,7 +51,7 @@ def write_bom_csv(rows: list[dict], path: Path) -> None:
     w.writerow(COLUMNS)
     for row in rows:
         w.writerow([" ".join(row[c]) if isinstance(row[c], list) else row[c] for c in COLUMNS])
-    path.write_text(buf.getvalue(), encoding="utf-8")
+    write_text(path, buf.getvalue())
 
 
 def step_solids(assembly: Assembly, workshop: Workshop) -> list[tuple[str, Shape]]:
