@@ -30,7 +30,10 @@ def templates_dir() -> Path:
 
 
 def _templates() -> dict[str, Path]:
-    return {p.stem: p for p in sorted(templates_dir().glob("*.toml"))}
+    """The bundled template of each registered mechanism that has one, by name."""
+    from geomgen.mechanisms.registry import mechanisms
+    found = {name: templates_dir() / f"{name}.toml" for name in mechanisms()}
+    return {name: found[name] for name in sorted(found) if found[name].is_file()}
 
 
 def _describe(path: Path) -> str:

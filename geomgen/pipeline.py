@@ -11,8 +11,7 @@ from geomgen.export import folder
 from geomgen.export.dxf import KerfError, kerf_offset, write_dxf
 import numpy as np
 
-from geomgen.export.plots import (plot_cam, plot_clearances, plot_gear_mesh, plot_pickup_path,
-                                  plot_planter_paths, plot_seedmeter_paths)
+from geomgen.export.plots import plot_clearances
 from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
 from geomgen.export.oserrors import WriteError, write_error
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
@@ -22,12 +21,9 @@ from geomgen.export.workshop import (step_solids, write_assembly_step, write_bom
                                      write_sheets)
 from geomgen.manufacturing.bom import bom_rows
 from geomgen.manufacturing.plan import Workshop, manufacturing_section, plan_workshop, unrouted_warnings
-from geomgen.mechanisms import pickup, planter, seedmeter
+from geomgen.mechanisms import registry
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
-from geomgen.params.pickup import PickupParams
-from geomgen.params.planter import PlanterParams
-from geomgen.params.seedmeter import SeedMeterParams
 
 FORMATS = ("stl", "dxf", "usd", "step")
 
@@ -44,13 +40,11 @@ def build(params: Params) -> Assembly:
     Raises:
         ParamError: the mechanism cannot be generated (yet), or its geometry does not work.
     """
-    if isinstance(params, SeedMeterParams):
-        return seedmeter.build(params)
-    if isinstance(params, PlanterParams):
-        return planter.build(params)
-    if isinstance(params, PickupParams):
-        return pickup.build(params)
-    raise ParamError(f"unknown mechanism {params.mechanism!r}", key="mechanism")
+    try:
+        mechanism = registry.get(params.mechanism)
+    except KeyError:
+        raise ParamError(f"unknown mechanism {params.mechanism!r}", key="mechanism") from None
+    return mechanism.build(params)
 
 
 def safe_name(part: str) -> str:
@@ -121,8 +115,9 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
-    if assembly.mechanism == "planter":
-        planter.finish_metrics(assembly.metrics, results)
+    after_sweep = registry.get(assembly.mechanism).after_sweep
+    if after_sweep is not None:
+        assembly = after_sweep(assembly, results)
     try:
         tmp = folder.begin(target, force=force)
     except ParamError as exc:
@@ -206,22 +201,6 @@ def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) 
     return {"phases_deg": frames, "period_s": period, "colliding": colliding, "markers": markers}
 
 
-def _plots(assembly: Assembly, params: Params, tol: float) -> list[tuple[str, str, Callable[[Path], None]]]:
-    """(file name, title, draw) of the mechanism's own plots; draw(path) writes one PNG."""
-    a, p = assembly, params
-    if a.mechanism == "seedmeter":
-        return [("mesh.png", "Sun gear meshing planet 2",
-                 lambda path: plot_gear_mesh(a, "left/sun_gear", "left/planet_gear_2", path, tol=tol)),
-                ("tip_path.png", "Needle-tip path and hopper (cf. seed 002, Fig. 11b)",
-                 lambda path: plot_seedmeter_paths(a, p, path))]
-    if a.mechanism == "planter":
-        return [("tip_paths.png", "Duckbill tip paths P and Q at each spacing (cf. seed 000, Fig. 10)",
-                 lambda path: plot_planter_paths(a, p, path)),
-                ("cam.png", "Cam law, pressure angle and profile", lambda path: plot_cam(a, path))]
-    return [("effector_path.png", "End-effector path over the cycle (cf. seed 001, Figs. 4 and 9)",
-             lambda path: plot_pickup_path(a, p, path))]
-
-
 Record = Callable[[str, str, str], None]
 """record(path relative to the output folder, kind, part name) lists a written file in the report."""
 
@@ -280,7 +259,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     step_rows = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress, record=record)
     images = []
     progress("plots")
-    for name, title, draw in _plots(assembly, params, tol):
+    for name, title, draw in registry.get(assembly.mechanism).plots(assembly, params, tol):
         draw(tmp / name)
         record(name, "plot", "")
         images.append((title, name))

@@ -24,6 +24,7 @@ from geomgen.kinematics.cam import law
 from geomgen.kinematics.fourbar import FourBar, closure_residual, grashof, published_residuals, \
     solve_pose, transmission_angle, working_range
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
 from geomgen.parts.shape import Box, Prism, Shape, transformed, translated
@@ -317,3 +318,12 @@ def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[
             "min_clamp_force_N": {"published": bl.published_min_clamp_force, "source": "seed 001, eq. 14"},
             "centring_margin_each_side_mm": {"published": bl.centring_margin, "source": "seed 001, section 3.3 (least)"}}
     return metrics, refs
+
+
+def _plots(a: Assembly, p: PickupParams, tol: float) -> list[Plot]:
+    from geomgen.export.plots import plot_pickup_path
+    return [("effector_path.png", "End-effector path over the cycle (cf. seed 001, Figs. 4 and 9)",
+             lambda path: plot_pickup_path(a, p, path))]
+
+
+MECHANISM = register(Mechanism("pickup", PickupParams, build, _plots))

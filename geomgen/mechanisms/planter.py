@@ -15,6 +15,7 @@ plane).
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import replace
 
@@ -24,6 +25,7 @@ import shapely
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
 from geomgen.parts.shape import Rod, Shape, StockCut, translated, union
@@ -446,12 +448,31 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
 
 
 def finish_metrics(metrics: dict, results: list) -> dict:
-    """Goal 6 also needs the sweep: the two arms' duckbills never touch each other."""
+    """Goal 6 also needs the sweep: the two arms' duckbills never touch each other.
+
+    Returns:
+        A copy of ``metrics`` with goal 6 completed (``metrics`` is left as it was).
+    """
     clash = [r for r in results if r.collides and r.a.startswith("arm1/") and r.b.startswith("arm2/")
              and "duckbill" in r.a and "duckbill" in r.b]
+    metrics = copy.deepcopy(metrics)
     for row in metrics["spacings"]:
         goal = row["goals"]["6_duckbills_longer_than_plug"]
         goal["arms_duckbills_clear"] = not clash
         goal["met"] = bool(goal["met"] and not clash)
         goal["note"] = "and the two arms' duckbills never touch (interference sweep)"
     return metrics
+
+
+def _after_sweep(assembly: Assembly, results: list) -> Assembly:
+    return replace(assembly, metrics=finish_metrics(assembly.metrics, results))
+
+
+def _plots(a: Assembly, p: PlanterParams, tol: float) -> list[Plot]:
+    from geomgen.export.plots import plot_cam, plot_planter_paths
+    return [("tip_paths.png", "Duckbill tip paths P and Q at each spacing (cf. seed 000, Fig. 10)",
+             lambda path: plot_planter_paths(a, p, path)),
+            ("cam.png", "Cam law, pressure angle and profile", lambda path: plot_cam(a, path))]
+
+
+MECHANISM = register(Mechanism("planter", PlanterParams, build, _plots, _after_sweep))

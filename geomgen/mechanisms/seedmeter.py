@@ -20,6 +20,7 @@ import numpy as np
 
 from geomgen.kinematics import seedmeter as kin
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
 from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
@@ -428,3 +429,14 @@ def seedmeter_metrics(p: SeedMeterParams, section) -> tuple[dict, dict]:
             "published": 0.0, "source": "seed 002, section 2.3: zero-speed release at the lowest point"},
     }
     return metrics, refs
+
+
+def _plots(a: Assembly, p: SeedMeterParams, tol: float) -> list[Plot]:
+    from geomgen.export.plots import plot_gear_mesh, plot_seedmeter_paths
+    return [("mesh.png", "Sun gear meshing planet 2",
+             lambda path: plot_gear_mesh(a, "left/sun_gear", "left/planet_gear_2", path, tol=tol)),
+            ("tip_path.png", "Needle-tip path and hopper (cf. seed 002, Fig. 11b)",
+             lambda path: plot_seedmeter_paths(a, p, path))]
+
+
+MECHANISM = register(Mechanism("seedmeter", SeedMeterParams, build, _plots))

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any, Protocol
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
@@ -61,3 +61,18 @@ class ManufacturingSettings(Table):
                                      description="evaluation budget of the nester per sheet (repeatable results)")
     materials: dict[str, str] = Field(default_factory=dict,
                                       description="material of each part family (the part kind: gear, plate, ...)")
+
+
+class MechanismParams(Protocol):
+    """What every mechanism's parameter model has (each schema is its own pydantic model)."""
+
+    @property
+    def mechanism(self) -> str: ...
+
+    @property
+    def output(self) -> OutputSettings: ...
+
+    @property
+    def manufacturing(self) -> ManufacturingSettings: ...
+
+    def model_dump(self, *, mode: str = "python") -> dict[str, Any]: ...

@@ -6,23 +6,19 @@ import difflib
 import math
 import tomllib
 from pathlib import Path
-from typing import Any, Union, get_args, get_origin
+from typing import Any, get_args, get_origin
 
 import annotated_types as at
 from pydantic import BaseModel, ValidationError
 
+from geomgen.params.common import MechanismParams as Params
 from geomgen.params.errors import ParamError
-from geomgen.params.pickup import PickupParams
-from geomgen.params.planter import PlanterParams
-from geomgen.params.seedmeter import SeedMeterParams
 
-Params = Union[PlanterParams, PickupParams, SeedMeterParams]
 
-SCHEMAS: dict[str, type[BaseModel]] = {
-    "planter": PlanterParams,
-    "pickup": PickupParams,
-    "seedmeter": SeedMeterParams,
-}
+def schemas() -> dict[str, type[BaseModel]]:
+    """The parameter schema of each registered mechanism, by its ``mechanism`` key."""
+    from geomgen.mechanisms.registry import mechanisms     # the mechanisms import the params
+    return {name: m.schema for name, m in mechanisms().items()}
 
 
 def load_params(path: str | Path) -> Params:
@@ -58,11 +54,12 @@ def parse_params(text: str, name: str = "<string>") -> Params:
     except tomllib.TOMLDecodeError as exc:
         raise ParamError(f"not valid TOML: {exc}", file=name) from None
     mech = data.get("mechanism")
-    if mech not in SCHEMAS:
+    known = schemas()
+    if not isinstance(mech, str) or mech not in known:
         got = "missing" if mech is None else f"got {mech!r}"
         raise ParamError(f"unknown mechanism ({got})", key="mechanism",
-                         allowed=", ".join(f'"{k}"' for k in SCHEMAS), file=name)
-    schema = SCHEMAS[mech]
+                         allowed=", ".join(f'"{k}"' for k in known), file=name)
+    schema = known[mech]
     try:
         return schema.model_validate(data)  # type: ignore[return-value]
     except ValidationError as exc:
