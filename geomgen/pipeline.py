@@ -8,11 +8,13 @@ from pathlib import Path
 from typing import Callable
 
 from geomgen.export import folder
-from geomgen.export.dxf import KerfError, kerf_offset, write_dxf
+from geomgen.export.dxf import write_dxf
 import numpy as np
 
 from geomgen.export.plots import plot_clearances
-from geomgen.interference.sweep import PairResult, clearance_curves, summary, sweep
+from geomgen.interference.report import clearance_curves, summary
+from geomgen.interference.result import PairResult
+from geomgen.interference.sweep import sweep
 from geomgen.export.oserrors import WriteError, write_error
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.export.stl import write_stl
@@ -24,6 +26,7 @@ from geomgen.manufacturing.plan import Workshop, manufacturing_section, plan_wor
 from geomgen.mechanisms import registry
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
+from geomgen.profiles.kerf import KerfError, kerf_offset
 
 FORMATS = ("stl", "dxf", "usd", "step")
 

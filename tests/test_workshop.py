@@ -341,13 +341,13 @@ def test_step_gear_flanks_are_b_splines_within_the_tolerance():
     from OCP.TopoDS import TopoDS
 
     from geomgen.export.step import contour_wire
-    from geomgen.mechanisms.seedmeter import gear_specs
     from geomgen.params import load_params
     from geomgen.profiles.contour import discretize
-    from geomgen.profiles.gear import gear_outline
+    from geomgen.profiles.gear import gear_outline, gear_specs
 
     tol = 0.01
-    sun, _ = gear_specs(load_params(TEMPLATES / "seedmeter.toml"))
+    gt = load_params(TEMPLATES / "seedmeter.toml").gear_train
+    sun, _ = gear_specs(gt, [(gt.Z1, gt.x1), (gt.Z2, gt.x2)])
     coarse, _ = gear_outline(sun, tol)
     fine, _ = gear_outline(sun, tol / 20)
     exact = shapely.LinearRing(discretize(fine, tol / 20))

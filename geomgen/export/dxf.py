@@ -15,21 +15,16 @@ from pathlib import Path
 from typing import Any, Callable, Iterator
 
 import ezdxf
-from ezdxf.layouts import Modelspace
 import numpy as np
-import shapely
-from matplotlib.font_manager import FontProperties
-from matplotlib.textpath import TextPath
+from ezdxf.layouts import Modelspace
 
 from geomgen.export.oserrors import writing
-from geomgen.profiles.contour import Contour, PlateProfile, as_circle, circle_contour, discretize, split_arcs
+from geomgen.profiles.contour import PlateProfile, as_circle, split_arcs
+from geomgen.profiles.kerf import kerf_offset
+from geomgen.profiles.label import label_strokes
 
 CUT = "CUT"
 ENGRAVE = "ENGRAVE"
-
-
-class KerfError(ValueError):
-    """The kerf offset closes a contour or a hole."""
 
 
 @contextlib.contextmanager
@@ -41,65 +36,6 @@ def _fixed_metadata() -> Iterator[None]:
         yield
     finally:
         ezdxf.options.write_fixed_meta_data_for_testing = old
-
-
-def kerf_offset(profile: PlateProfile, kerf: float, tol: float) -> PlateProfile:
-    """The profile with outer contours grown and holes shrunk by ``kerf / 2`` (mm).
-
-    Arcs of offset contours become chords within ``tol``; circles stay circles.
-    """
-    if kerf <= 0:
-        return profile
-    half = kerf / 2.0
-
-    def offset(c: Contour, d: float) -> Contour:
-        circle = as_circle(c)
-        if circle is not None:
-            if circle.r + d <= 0:
-                raise KerfError(f"kerf {kerf} mm closes a contour of {profile.label}")
-            return circle_contour(circle.r + d, circle.cx, circle.cy)
-        poly = shapely.Polygon(discretize(c, tol))
-        out = poly.buffer(d, join_style="mitre", mitre_limit=4.0)
-        if out.is_empty or out.geom_type != "Polygon":
-            raise KerfError(f"kerf {kerf} mm closes a contour of {profile.label}")
-        xy = np.asarray(shapely.orient_polygons(out).exterior.coords)[:-1]
-        return Contour(xy, np.zeros(len(xy)))
-
-    circles = []
-    for c in profile.circles:
-        if c.r - half <= 0:
-            raise KerfError(f"kerf {kerf} mm is wider than a hole of {profile.label}")
-        circles.append(type(c)(c.cx, c.cy, c.r - half))
-    return PlateProfile(offset(profile.outer, half), tuple(offset(h, -half) for h in profile.holes),
-                        tuple(circles), profile.label)
-
-
-def _label_strokes(profile: PlateProfile, tol: float) -> list[np.ndarray]:
-    """Glyph outlines of the label, placed inside the part where they fit, mm."""
-    if not profile.label:
-        return []
-    part = shapely.Polygon(discretize(profile.outer, tol),
-                           [discretize(h, tol) for h in profile.holes])
-    for c in profile.circles:
-        part = part.difference(shapely.Point(c.cx, c.cy).buffer(c.r, quad_segs=32))
-    room = part.buffer(-1.0)
-    font = FontProperties(family="DejaVu Sans")
-    x0, y0, x1, y1 = part.bounds
-    for height in (6.0, 5.0, 4.0, 3.0, 2.5, 2.0, 1.5):
-        tp = TextPath((0.0, 0.0), profile.label, size=height, prop=font)
-        ext = tp.get_extents()
-        w, h = ext.width, ext.height
-        for fx in np.linspace(0.5, 0.05, 10):       # centred across first, then toward an edge
-            for fy in np.linspace(0.5, 0.05, 10):
-                for sy in (1, -1):
-                    cx = x0 + (x1 - x0) * fx
-                    cy = (y0 + y1) / 2.0 + sy * (y1 - y0) * (0.5 - fy)
-                    box = shapely.box(cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2)
-                    if room.contains(box):
-                        dx, dy = cx - w / 2 - ext.x0, cy - h / 2 - ext.y0
-                        return [np.asarray(p) + (dx, dy)
-                                for p in tp.to_polygons(closed_only=True)]
-    return []
 
 
 def _new_doc() -> ezdxf.document.Drawing:
@@ -144,7 +80,7 @@ def add_profile(msp: Modelspace, profile: PlateProfile, label_profile: PlateProf
     for hole in profile.circles:
         centre = place([[hole.cx, hole.cy]])[0]
         msp.add_circle((float(centre[0]), float(centre[1])), hole.r, dxfattribs={"layer": CUT})
-    for glyph in _label_strokes(label_profile, tol):
+    for glyph in label_strokes(label_profile, tol):
         if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
             glyph = glyph[:-1]
         there_and_back = place(np.vstack([glyph, glyph[-2::-1]]))

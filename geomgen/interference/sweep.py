@@ -39,6 +39,7 @@ from geomgen.interference import narrow, planar
 from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
 from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
 from geomgen.interference.narrow import Body, Queries
+from geomgen.interference.result import PairResult
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
 from geomgen.parts.solid import Part
 
@@ -79,65 +80,6 @@ def step_target(clearance: float) -> float:
     if not math.isfinite(clearance):
         return 0.0
     return max(0.0, (1.0 - 2.0 * CERTIFIED_FRACTION) * clearance - 2.0 * ABS_TOL_MM)
-
-
-def tolerance_statement() -> str:
-    """The certified tolerance in words (report.json and report.md)."""
-    return f"{ABS_TOL_MM:g} mm + {CERTIFIED_FRACTION:g} x clearance"
-
-
-@dataclass
-class PairResult:
-    """The sweep's verdict on one pair.
-
-    Attributes:
-        a, b: part names.  kind: the pair's kind (see PairSpec).
-        min_clearance_mm: smallest distance measured; negative: the penetration depth.
-        phase_deg: the phase of that minimum (of the deepest overlap when colliding).
-        collides: the parts overlap, or one lies inside the other, at some phase.
-        contained: one part lies wholly inside the other at some phase.
-        colliding_ranges_deg: [first, last] colliding phases of each run, deg.
-        penetration_volume_mm3: intersection volume at the worst phase (colliding pairs).
-        certified_min_mm: proven lower bound on the distance at every phase of the cycle
-            (clear pairs; None for a joint, certified by its symmetry, or a colliding pair).
-        queries: the narrow-phase queries spent on the pair.
-        phases_evaluated: distinct phases where a narrow-phase query ran.
-        point: centre of the intersection at the worst phase (colliding pairs), mm.
-        samples: the phases (deg) and clearances (mm, 0 where colliding) the sweep measured.
-    """
-
-    a: str
-    b: str
-    kind: str
-    min_clearance_mm: float
-    phase_deg: float
-    collides: bool
-    contained: bool = False
-    colliding_ranges_deg: list[tuple[float, float]] = field(default_factory=list)
-    penetration_volume_mm3: float = 0.0
-    certified_min_mm: float | None = None
-    queries: Queries = field(default_factory=Queries)
-    phases_evaluated: int = 0
-    point: tuple[float, float, float] | None = None
-    samples: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
-
-    @property
-    def distance_queries(self) -> int:
-        """Distance queries spent on the pair (by FCL or in 2D)."""
-        return self.queries.distance + self.queries.planar_distance
-
-    def as_dict(self) -> dict:
-        """The report.json entry."""
-        d = {"a": self.a, "b": self.b, "kind": self.kind,
-             "min_clearance_mm": self.min_clearance_mm, "phase_deg": self.phase_deg,
-             "collides": self.collides}
-        if self.certified_min_mm is not None:
-            d["certified_min_clearance_mm"] = self.certified_min_mm
-        if self.collides:
-            d["contained"] = self.contained
-            d["colliding_phases_deg"] = [list(r) for r in self.colliding_ranges_deg]
-            d["penetration_volume_mm3"] = self.penetration_volume_mm3
-        return d
 
 
 def _body(part: Part) -> Body:
@@ -724,55 +666,3 @@ def _colliding_result(pc: _Pair, ranges: list[tuple[int, int]]) -> PairResult:
     return PairResult(pc.pair.a, pc.pair.b, pc.pair.kind, -depth, float(g.fine[worst]), True,
                       pc.contained, phase_ranges, vol, None, pc.q, pc.evaluated(),
                       tuple(map(float, centre)))
-
-
-def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
-    """The ``interference`` block of report.json."""
-    step = float(np.min(np.diff(phases_deg))) if len(phases_deg) > 1 else 0.0
-    total = Queries()
-    for r in results:
-        total.add(r.queries)
-    certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
-    guarantee = (f"Guarantee: between the phases checked no part can move further than the clearance "
-                 f"it had there, so no pair reported clear comes closer at any phase than its certified "
-                 f"minimum (at most {tolerance_statement()} below its reported clearance), and every "
-                 f"collision is reported, its ends located to {FINE_DEG:g} deg.")
-    return {
-        "collides": any(r.collides for r in results),
-        "min_clearance_mm": min((r.min_clearance_mm for r in results), default=math.inf),
-        "step_deg": step,
-        "phases": int(len(phases_deg)),
-        "pairs": [r.as_dict() for r in results],
-        "stats": {"queries": total.as_dict(),
-                  "phases_evaluated": int(sum(r.phases_evaluated for r in results)),
-                  "certified_tolerance": tolerance_statement(),
-                  "refined_to_mm": ABS_TOL_MM,
-                  "fine_step_deg": FINE_DEG,
-                  "certified_min_clearance_mm": min(certified, default=math.inf),
-                  "all_clear_pairs_certified": all(c >= 0.0 for c in certified),
-                  "guarantee": guarantee},
-    }
-
-
-def _family(name: str) -> str:
-    """A part name without its side and number: ``right/planet_gear_2`` -> ``planet_gear``."""
-    return name.rsplit("/", 1)[-1].rstrip("0123456789").rstrip("_")
-
-
-def clearance_curves(results: list[PairResult], *, count: int = 8
-                     ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
-    """Measured clearance against phase for the closest pair of each of the ``count``
-    closest kinds of pair (for the report's plots): the sweep's own checks, dense where
-    the parts are close, no new queries.
-
-    Returns:
-        {(a, b): (phases (m,) deg, clearances (m,) mm)}; a colliding phase has clearance 0.
-    """
-    ranked, kinds = [], set()
-    for r in sorted((r for r in results if r.kind != "joint" and r.samples is not None),
-                    key=lambda r: r.min_clearance_mm):
-        kind = tuple(_family(n) for n in (r.a, r.b))      # one curve per kind of pair
-        if kind not in kinds and len(ranked) < count:
-            kinds.add(kind)
-            ranked.append(r)
-    return {(r.a, r.b): r.samples for r in ranked}

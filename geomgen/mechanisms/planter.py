@@ -31,7 +31,7 @@ from geomgen.params.planter import PlanterParams
 from geomgen.parts.shape import Rod, Shape, StockCut, translated, union
 from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold, to_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
-from geomgen.profiles.gear import GearSpec, gear_outline, radii
+from geomgen.profiles.gear import gear_outline, gear_specs, radii
 from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation
 from geomgen.profiles.shapes import polygon_contours
 
@@ -75,14 +75,6 @@ def arm_state(p: PlanterParams, phase_deg: np.ndarray) -> dict[str, np.ndarray]:
     t2 = kin.theta2(g, t1)
     P, Q = kin.tips(g, t1, t2)
     return {"s": s, "theta1": t1, "theta2": t2, "P": P, "Q": Q}
-
-
-def gear_specs(p: PlanterParams) -> tuple[GearSpec, GearSpec, GearSpec]:
-    """Sun, idler and planet, each thinned by half the mesh backlash."""
-    gt = p.gear_train
-    common = dict(m=gt.m, alpha=math.radians(gt.alpha), ha=gt.ha, hf=gt.hf, rho_f=gt.rho_f,
-                  thinning=gt.backlash / 2.0)
-    return (GearSpec(z=gt.z_sun, **common), GearSpec(z=gt.z_idler, **common), GearSpec(z=gt.z_planet, **common))
 
 
 def planet_turn_ratio(p: PlanterParams) -> float:
@@ -151,7 +143,7 @@ def build(p: PlanterParams) -> Assembly:
     """
     gt, dk, tol = p.gear_train, p.duckbill, p.output.tolerance
     g = arm_geometry(p)
-    sun, idler, planet = gear_specs(p)
+    sun, idler, planet = gear_specs(gt, [(gt.z_sun, 0.0), (gt.z_idler, 0.0), (gt.z_planet, 0.0)])
     if gt.z_planet != gt.z_sun:
         raise GeometryError("the planet must have the sun's tooth count so that the arm stays level",
                             key="gear_train.z_planet", allowed=f"{gt.z_sun}")

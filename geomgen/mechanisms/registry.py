@@ -16,7 +16,7 @@ from pydantic import BaseModel
 from geomgen.mechanisms.assembly import Assembly
 
 if TYPE_CHECKING:
-    from geomgen.interference.sweep import PairResult
+    from geomgen.interference.result import PairResult
 
 Plot = tuple[str, str, Callable[[Path], None]]
 """(file name, title, draw): draw(path) writes one PNG."""

@@ -27,7 +27,7 @@ from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
 from geomgen.parts.shape import StockCut, prism_shape
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
-from geomgen.profiles.gear import GearSpec, gear_outline, min_teeth_without_undercut, radii
+from geomgen.profiles.gear import GearSpec, gear_outline, gear_specs, min_teeth_without_undercut, radii
 from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
                                        mesh_rotation, working_pressure_angle)
 from geomgen.profiles.hopper import hopper_section
@@ -41,14 +41,6 @@ HOPPER_COLOR = (0.85, 0.80, 0.55)
 HOUSING_COLOR = (0.50, 0.50, 0.55)
 PORT_COLOR = (0.75, 0.35, 0.35)
 SIDES = ("left", "right")
-
-
-def gear_specs(p: SeedMeterParams) -> tuple[GearSpec, GearSpec]:
-    """Sun and planet gear specs; each gear is thinned by half the mesh backlash."""
-    gt = p.gear_train
-    common = dict(m=gt.m, alpha=math.radians(gt.alpha), ha=gt.ha, hf=gt.hf, rho_f=gt.rho_f,
-                  thinning=gt.backlash / 2.0)
-    return GearSpec(z=gt.Z1, x=gt.x1, **common), GearSpec(z=gt.Z2, x=gt.x2, **common)
 
 
 def planet_start_angles(p: SeedMeterParams) -> list[float]:
@@ -166,7 +158,7 @@ def build(p: SeedMeterParams) -> Assembly:
     """
     gt, cr, nd, mf, hp = p.gear_train, p.carrier, p.needles, p.manifold, p.hopper
     tol = p.output.tolerance
-    sun, planet = gear_specs(p)
+    sun, planet = gear_specs(gt, [(gt.Z1, gt.x1), (gt.Z2, gt.x2)])
     check_centre_distance(sun, planet, gt.R1, key="gear_train.R1",
                           what=f"sun Z1 = {gt.Z1} and planet Z2 = {gt.Z2}")
     _check_layout(p, sun, planet)

@@ -12,6 +12,7 @@ Frame: gear centre at the origin, tooth 0 centred on the +x axis, angles in rad.
 from __future__ import annotations
 
 import math
+from typing import Any
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,18 @@ class GearSpec:
     hf: float = 1.25
     rho_f: float = 0.38
     thinning: float = 0.0
+
+
+def gear_specs(rack: Any, teeth: list[tuple[int, float]]) -> tuple[GearSpec, ...]:
+    """The gears of one train cut by one basic rack, each thinned by half the mesh backlash.
+
+    Args:
+        rack: the train's rack settings (``m``, ``alpha`` deg, ``ha``, ``hf``, ``rho_f``,
+            ``backlash`` mm), as in ``geomgen.params.gears.RackSettings``.
+        teeth: (tooth count, profile-shift coefficient) of each gear.
+    """
+    return tuple(GearSpec(m=rack.m, z=z, alpha=math.radians(rack.alpha), x=x, ha=rack.ha, hf=rack.hf,
+                          rho_f=rack.rho_f, thinning=rack.backlash / 2.0) for z, x in teeth)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,82 @@
+"""The sweep's report: the ``interference`` block of report.json and the clearance curves."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from geomgen.interference.narrow import Queries
+from geomgen.interference.result import PairResult
+from geomgen.interference.sweep import ABS_TOL_MM, CERTIFIED_FRACTION, FINE_DEG
+
+
+def tolerance_statement() -> str:
+    """The certified tolerance in words (report.json and report.md)."""
+    return f"{ABS_TOL_MM:g} mm + {CERTIFIED_FRACTION:g} x clearance"
+
+
+def pair_entry(r: PairResult) -> dict:
+    """The report.json entry of one pair."""
+    d = {"a": r.a, "b": r.b, "kind": r.kind,
+         "min_clearance_mm": r.min_clearance_mm, "phase_deg": r.phase_deg,
+         "collides": r.collides}
+    if r.certified_min_mm is not None:
+        d["certified_min_clearance_mm"] = r.certified_min_mm
+    if r.collides:
+        d["contained"] = r.contained
+        d["colliding_phases_deg"] = [list(c) for c in r.colliding_ranges_deg]
+        d["penetration_volume_mm3"] = r.penetration_volume_mm3
+    return d
+
+
+def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
+    """The ``interference`` block of report.json."""
+    step = float(np.min(np.diff(phases_deg))) if len(phases_deg) > 1 else 0.0
+    total = Queries()
+    for r in results:
+        total.add(r.queries)
+    certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
+    guarantee = (f"Guarantee: between the phases checked no part can move further than the clearance "
+                 f"it had there, so no pair reported clear comes closer at any phase than its certified "
+                 f"minimum (at most {tolerance_statement()} below its reported clearance), and every "
+                 f"collision is reported, its ends located to {FINE_DEG:g} deg.")
+    return {
+        "collides": any(r.collides for r in results),
+        "min_clearance_mm": min((r.min_clearance_mm for r in results), default=math.inf),
+        "step_deg": step,
+        "phases": int(len(phases_deg)),
+        "pairs": [pair_entry(r) for r in results],
+        "stats": {"queries": total.as_dict(),
+                  "phases_evaluated": int(sum(r.phases_evaluated for r in results)),
+                  "certified_tolerance": tolerance_statement(),
+                  "refined_to_mm": ABS_TOL_MM,
+                  "fine_step_deg": FINE_DEG,
+                  "certified_min_clearance_mm": min(certified, default=math.inf),
+                  "all_clear_pairs_certified": all(c >= 0.0 for c in certified),
+                  "guarantee": guarantee},
+    }
+
+
+def _family(name: str) -> str:
+    """A part name without its side and number: ``right/planet_gear_2`` -> ``planet_gear``."""
+    return name.rsplit("/", 1)[-1].rstrip("0123456789").rstrip("_")
+
+
+def clearance_curves(results: list[PairResult], *, count: int = 8
+                     ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
+    """Measured clearance against phase for the closest pair of each of the ``count``
+    closest kinds of pair (for the report's plots): the sweep's own checks, dense where
+    the parts are close, no new queries.
+
+    Returns:
+        {(a, b): (phases (m,) deg, clearances (m,) mm)}; a colliding phase has clearance 0.
+    """
+    ranked, kinds = [], set()
+    for r in sorted((r for r in results if r.kind != "joint" and r.samples is not None),
+                    key=lambda r: r.min_clearance_mm):
+        kind = tuple(_family(n) for n in (r.a, r.b))      # one curve per kind of pair
+        if kind not in kinds and len(ranked) < count:
+            kinds.add(kind)
+            ranked.append(r)
+    return {(r.a, r.b): r.samples for r in ranked}
