@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import replace
 from typing import Literal
 
@@ -94,3 +95,27 @@ def test_an_unregistered_mechanism_is_refused_by_name(tmp_path):
     with pytest.raises(ParamError, match="unknown mechanism") as err:
         load_params(src)
     assert "\"seedmeter\"" in str(err.value)
+
+
+def _tubes(fig) -> int:
+    return sum(1 for p in fig.axes[0].patches if p.get_gid() == "manifold_tube")
+
+
+def test_seedmeter_plot_draws_one_tube_per_manifold():
+    """N = 3 built from the template, and N = 6 start angles: the plot draws from the data."""
+    from geomgen.export.plots import seedmeter_paths_figure
+    from geomgen.mechanisms.seedmeter import planet_start_angles
+    from geomgen.params import parse_params
+    from geomgen.pipeline import build
+    from conftest import TEMPLATES
+
+    text = (TEMPLATES / "seedmeter.toml").read_text()
+    new, n = re.subn(r"^N = 4\b", "N = 3", text, count=1, flags=re.M)
+    assert n == 1
+    p3 = parse_params(new)
+    a3 = build(p3)
+    assert len([q for q in a3.parts if q.name.startswith("manifold_")]) == 3
+    assert _tubes(seedmeter_paths_figure(a3, p3)) == 3
+    p6 = p3.model_copy(update={"gear_train": p3.gear_train.model_copy(update={"N": 6})})
+    a6 = replace(a3, data=replace(a3.data, planet_start_deg=tuple(planet_start_angles(p6))))
+    assert _tubes(seedmeter_paths_figure(a6, p6)) == 6

@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 import numpy as np  # noqa: E402
 import shapely  # noqa: E402
 
@@ -64,13 +65,23 @@ def plot_gear_mesh(assembly: Assembly, gear_a: str, gear_b: str, path: Path, *,
 def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
     """The needle-tip path relative to the machine with the hopper and the manifolds' ring
     (like seed 002, Fig. 11b), and the absolute path over two plant spacings, to ``path`` (PNG)."""
+    fig = seedmeter_paths_figure(assembly, params)
+    with writing(path):
+        fig.savefig(path, dpi=100, metadata=_PNG_META)
+    plt.close(fig)
+
+
+def seedmeter_paths_figure(assembly: Assembly, params) -> Figure:
+    """The figure of ``plot_seedmeter_paths``, drawn from the assembly's ``SeedMeterData``:
+    one tube per manifold at its start angle."""
     from geomgen.kinematics import seedmeter as kin
 
     gt, nd, op = params.gear_train, params.needles, params.operation
-    ratio = 1.0 + gt.Z1 / gt.Z2
+    data = assembly.data
+    ratio = data.planet_speed_ratio
     psi = np.radians(np.arange(0.0, 360.01, 0.25))
     tips = kin.tip_positions(gt.R1, nd.L, psi, nd.phi0, ratio)
-    sec = assembly.extra["hopper_section"]
+    sec = assembly.data.hopper_section
     fig, axes = plt.subplots(1, 2, figsize=(13, 6))
     ax = axes[0]
     x, y = sec.trough.exterior.xy
@@ -89,9 +100,9 @@ def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
     for r in (gt.R1 - r_out, gt.R1 + r_out):
         ax.plot(r * np.cos(a), r * np.sin(a), color="tab:green", lw=0.6, ls=":")
     ax.plot([], [], color="tab:green", lw=0.6, ls=":", label="manifold tubes' ring")
-    for a0 in (-90.0, 0.0, 90.0, 180.0):
+    for a0 in data.planet_start_deg:
         c = gt.R1 * np.array([np.cos(np.radians(a0)), np.sin(np.radians(a0))])
-        ax.add_patch(plt.Circle(c, r_out, color="tab:green", alpha=0.3))
+        ax.add_patch(plt.Circle(c, r_out, color="tab:green", alpha=0.3, gid="manifold_tube"))
     ax.set_aspect("equal")
     ax.set_title("tip path relative to the machine, carrier clockwise")
     ax.set_xlabel("x, forward (mm)")
@@ -115,9 +126,7 @@ def plot_seedmeter_paths(assembly: Assembly, params, path: Path) -> None:
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     fig.tight_layout()
-    with writing(path):
-        fig.savefig(path, dpi=100, metadata=_PNG_META)
-    plt.close(fig)
+    return fig
 
 
 def plot_clearances(curves: dict, path: Path) -> None:
@@ -143,7 +152,7 @@ def plot_clearances(curves: dict, path: Path) -> None:
 def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
     """P and Q absolute paths for each spacing with the ridge surface and the planted plug
     (like seed 000, Fig. 10), to ``path`` (PNG)."""
-    paths = assembly.extra["paths"]
+    paths = assembly.data.paths
     fig, axes = plt.subplots(1, len(paths), figsize=(5 * len(paths), 6), squeeze=False)
     for ax, (S, info) in zip(axes[0], paths.items()):
         P, Q = info["P"], info["Q"]
@@ -167,8 +176,8 @@ def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
 
 def plot_cam(assembly: Assembly, path: Path) -> None:
     """The cam's lift law, pressure angle, and pitch and working profiles, to ``path`` (PNG)."""
-    cam = assembly.extra["cam"]
-    st = assembly.extra["state"]
+    cam = assembly.data.cam
+    st = assembly.data.state
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
     ph = np.arange(0.0, 360.0, 0.25)
     axes[0].plot(ph, st["s"] - st["s"][0] if len(st["s"]) else ph, color="tab:blue", label="push rod lift (mm)")

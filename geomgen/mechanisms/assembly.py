@@ -105,7 +105,8 @@ class Assembly:
         references: published figures, shown beside ours, never as ours.
         warnings: things the designer should read.
         cycle_deg: the phase range of one cycle, deg.
-        extra: mechanism data for plots (paths, outlines), not written to report.json.
+        data: the mechanism's own typed data for its plots (a dataclass of its module, such
+            as ``SeedMeterData``), not written to report.json; None if it has none.
     """
 
     mechanism: str
@@ -117,7 +118,7 @@ class Assembly:
     references: dict[str, Any] = field(default_factory=dict)
     warnings: tuple[str, ...] = ()
     cycle_deg: float = 360.0
-    extra: dict[str, Any] = field(default_factory=dict)
+    data: Any = None
 
     @property
     def placements(self) -> dict[str, Placement]:

@@ -17,13 +17,14 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 import shapely
 
 from geomgen.kinematics import planter as kin
-from geomgen.kinematics.cam import CamCycle, lift, synthesise
+from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -39,6 +40,23 @@ GEAR_COLOR = (0.62, 0.64, 0.68)
 ARM_COLORS = ((0.20, 0.45, 0.80), (0.85, 0.45, 0.20))
 CARRIER_COLOR = (0.90, 0.75, 0.30)
 PLUG_COLOR = (0.45, 0.30, 0.15)
+
+
+@dataclass(frozen=True)
+class PlanterData:
+    """What the planter's plots draw from.
+
+    Attributes:
+        paths: per spacing (mm), the absolute tip paths P and Q of arm 1 and its planting point
+            (``_tip_paths``).
+        cam: the synthesised cam.
+        state: roller position s (mm), theta1, theta2 (rad), tips P, Q over a turn in 0.25 deg
+            steps (``arm_state``).
+    """
+
+    paths: dict[float, dict[str, Any]]
+    cam: CamProfile
+    state: dict[str, np.ndarray]
 
 
 def arm_geometry(p: PlanterParams) -> kin.ArmGeometry:
@@ -335,9 +353,9 @@ def build(p: PlanterParams) -> Assembly:
     }
     references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
                   "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
-    extra = {"paths": paths, "cam": cam, "state": state0, "z_sheet": z_sheet}
+    data = PlanterData(paths, cam, state0)
     return Assembly("planter", tuple(parts), motion, pairs, derived, metrics, references, tuple(warnings),
-                    360.0, extra)
+                    360.0, data)
 
 
 def _area(xy: np.ndarray) -> float:

@@ -14,7 +14,7 @@ the gears, the partition (port) plate, all inside the planet shell.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,7 +30,7 @@ from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
 from geomgen.profiles.gear import GearSpec, gear_outline, gear_specs, min_teeth_without_undercut, radii
 from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
                                        mesh_rotation, working_pressure_angle)
-from geomgen.profiles.hopper import hopper_section
+from geomgen.profiles.hopper import HopperSection, hopper_section
 from geomgen.profiles.shapes import arc_slot, polygon_contours, strip_of_disc
 
 SUN_COLOR = (0.62, 0.64, 0.68)
@@ -41,6 +41,21 @@ HOPPER_COLOR = (0.85, 0.80, 0.55)
 HOUSING_COLOR = (0.50, 0.50, 0.55)
 PORT_COLOR = (0.75, 0.35, 0.35)
 SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class SeedMeterData:
+    """What the seed meter's plots draw from.
+
+    Attributes:
+        hopper_section: the hopper's section (``geomgen.profiles.hopper``).
+        planet_start_deg: each planet's carrier angle at phase 0, deg (one per manifold).
+        planet_speed_ratio: the planet's absolute turn per carrier turn.
+    """
+
+    hopper_section: HopperSection
+    planet_start_deg: tuple[float, ...]
+    planet_speed_ratio: float
 
 
 def planet_start_angles(p: SeedMeterParams) -> list[float]:
@@ -325,9 +340,9 @@ def build(p: SeedMeterParams) -> Assembly:
     metrics, refs = seedmeter_metrics(p, section)
     refs["K"] = {"published": 1.2, "source": "seed 002, section 3.3"}
     refs["hopper.overall_width_mm"] = {"published": 130.0, "source": "seed 002, section 3.3 (Dc)"}
-    extra = {"hopper_section": section}
+    data = SeedMeterData(section, tuple(psi0), ratio)
     return Assembly("seedmeter", tuple(parts), motion, pairs, derived, metrics, refs, tuple(warnings),
-                    360.0, extra)
+                    360.0, data)
 
 
 def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:
