@@ -1,5 +1,5 @@
 # make demo: set up .venv and generate the bundled templates into out/
-# make test: set up .venv and run the whole test suite
+# make test: set up .venv, lint (ruff) and type-check (mypy) geomgen, and run the whole test suite
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
@@ -22,6 +22,8 @@ demo: $(STAMP)
 	done
 
 test: $(STAMP)
+	$(BIN)/ruff check geomgen tests benchmarks cli.py
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q -p no:cacheprovider
 
 bench: $(STAMP)

@@ -14,7 +14,8 @@ For each template, in this one process:
 
 It prints the ratios: queries (fixed / certified, target >= 10), the largest difference
 of a pair's minimum clearance (target <= 0.01 mm), the sweep's wall time over its raw FCL
-time (target <= 1.2: FCL, and shapely for the 2D queries) and the end-to-end time (target <= 2 s on 2 cores).  No figure is
+time (target <= 1.2: FCL, and shapely for the 2D queries) and the end-to-end time (target <= 2 s on 2 cores).
+No figure is
 asserted: timings vary run to run.
 """
 
@@ -124,7 +125,7 @@ def main() -> None:
     print("\n| template | pairs | queries certified | fixed 0.1 deg | ratio | max clearance diff (mm) "
           "| sweep / raw FCL | generate (s) |")
     print("|---|---|---|---|---|---|---|---|")
-    for name, pairs, ours, theirs, plain, diff, worst, wall, fcl_s, fwall, e2e in rows:
+    for name, pairs, ours, theirs, _plain, diff, _worst, wall, fcl_s, _fwall, e2e in rows:
         print(f"| {name} | {pairs} | {ours} | {theirs} | {theirs / max(ours, 1):.1f} | {diff:.4f} | "
               f"{wall / max(fcl_s, 1e-9):.2f} | {e2e:.2f} |")
 

@@ -103,8 +103,6 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         folder.check_target(target, force=force)
     except ParamError as exc:
         raise exc.with_file(name) from None
-    if out_dir is not None:                 # out/ is made when missing; a folder the user names is not
-        _check_parent(target)
     step = float(step_deg if step_deg is not None else params.output.sweep_step)
     _check_effort(assembly, step, name)
     if "dxf" in formats and not report_only:
@@ -115,6 +113,8 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
                                  nest_sheets="dxf" in formats and not report_only)
     except ParamError as exc:
         raise exc.with_file(name) from None
+    if out_dir is not None:                 # out/ is made when missing; a folder the user names is not
+        _check_parent(target)
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     results = sweep(assembly, phases, progress=progress)
@@ -174,7 +174,8 @@ def _check_effort(assembly: Assembly, step: float, name: str) -> None:
         raise ParamError(
             f"a {step:g} deg sweep checks {len(assembly.pairs)} pairs at {phases} phases "
             f"({checks:,} pair-phases, about {checks * 2e-4 / 3600:.1f} h or more); refused",
-            key="output.sweep_step", allowed=f">= {assembly.cycle_deg * len(assembly.pairs) / MAX_SWEEP_CHECKS:.3g} deg",
+            key="output.sweep_step",
+            allowed=f">= {assembly.cycle_deg * len(assembly.pairs) / MAX_SWEEP_CHECKS:.3g} deg",
             file=name)
 
 
@@ -183,7 +184,7 @@ def _check_kerf(assembly: Assembly, params: Params, name: str) -> None:
     if params.output.kerf <= 0:
         return
     for part in assembly.parts:
-        if part.dxf:
+        if part.dxf and part.profile is not None:
             try:
                 kerf_offset(part.profile, params.output.kerf, params.output.tolerance)
             except KerfError as exc:
@@ -248,7 +249,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     if "dxf" in formats:
         (tmp / "dxf").mkdir()
         for part in assembly.parts:
-            if not part.dxf:
+            if not part.dxf or part.profile is None:
                 continue
             progress(f"DXF {part.name}")
             rel = f"dxf/{safe_name(part.name)}.dxf"

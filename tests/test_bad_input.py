@@ -145,7 +145,8 @@ def test_any_value_either_loads_or_is_a_clear_error(key, value):
     text = (TEMPLATES / "seedmeter.toml").read_text()
     lit = repr(value).lower() if isinstance(value, bool) else (
         '"' + value.replace('\\\\', '').replace('"', '') + '"' if isinstance(value, str) else
-        ("nan" if value != value else ("inf" if value == float("inf") else ("-inf" if value == float("-inf") else repr(value)))))
+        ("nan" if value != value else ("inf" if value == float("inf")
+                                       else ("-inf" if value == float("-inf") else repr(value)))))
     text = re.sub(rf"^{key} = [^#\n]*", f"{key} = {lit} ", text, count=1, flags=re.M)
     try:
         parse_params(text, "h.toml")
@@ -187,7 +188,8 @@ def test_any_four_bar_either_closes_or_is_refused(l1, l2, l3, l4, tilt, tray):
 
 
 @settings(max_examples=40, deadline=None)
-@given(stroke=st.floats(0.1, 60.0), rise=st.floats(5.0, 120.0), law_name=st.sampled_from(["cycloidal", "poly345", "modified_sine"]))
+@given(stroke=st.floats(0.1, 60.0), rise=st.floats(5.0, 120.0),
+       law_name=st.sampled_from(["cycloidal", "poly345", "modified_sine"]))
 def test_any_cam_law_either_drives_the_jaws_or_is_refused(stroke, rise, law_name):
     import re
     text = (TEMPLATES / "planter.toml").read_text()

@@ -29,7 +29,8 @@ def test_published_values_are_in_the_templates():
     assert p.arm.C == (105, -22) and p.arm.D == (165, -17)
     assert p.operation.spacings == [280, 310, 345]
     k = load_params(TEMPLATES / "pickup.toml")
-    assert (k.linkage.l1, k.linkage.l2, k.linkage.l3, k.linkage.l4, k.linkage.l5) == (75.10, 122.08, 100.42, 171.32, 335.26)
+    lk = k.linkage
+    assert (lk.l1, lk.l2, lk.l3, lk.l4, lk.l5) == (75.10, 122.08, 100.42, 171.32, 335.26)
     assert k.linkage.theta2 == 13.5
 
 

@@ -39,7 +39,8 @@ def test_metrics_match_closed_forms(seedmeter_assembly, seedmeter_params):
     v0 = w * gt.N * op.H / (2 * math.pi)
     assert m["forward_speed_mm_s"] == pytest.approx(v0)
     assert m["release_horizontal_absolute_velocity_mm_s"] == pytest.approx(v0 - (2 * nd.L + gt.R1) * w)
-    assert m["immersion_depth_mm"] == pytest.approx(seedmeter_params.hopper.seed_layer - seedmeter_params.hopper.clearance, abs=1e-6)
+    hp = seedmeter_params.hopper
+    assert m["immersion_depth_mm"] == pytest.approx(hp.seed_layer - hp.clearance, abs=1e-6)
     # each reported zero of the horizontal absolute velocity is one
     for z in m["zero_horizontal_velocity"]:
         v = kin.tip_velocities(gt.R1, nd.L, np.radians([z["carrier_angle_deg"]]), nd.phi0, w)[0]

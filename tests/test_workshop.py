@@ -122,7 +122,7 @@ def test_print_stls_lie_on_their_largest_flat_face_inside_the_bed(outputs, name)
     bed = _report(out)["manufacturing"]["printer_bed_mm"]
     files = _print_files(out)
     assert files
-    for part, path in files:
+    for _, path in files:
         mesh = trimesh.load_mesh(path, process=True)
         assert mesh.is_watertight and mesh.volume > 0, path
         lo, hi = mesh.bounds

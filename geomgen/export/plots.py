@@ -21,6 +21,7 @@ _PNG_META = {"Software": None}
 
 def _placed_outline(assembly: Assembly, name: str, tol: float) -> np.ndarray:
     part = next(p for p in assembly.parts if p.name == name)
+    assert part.profile is not None, name
     xy = discretize(part.profile.outer, tol)
     m = assembly.placements[name].matrix()
     return xy @ m[:2, :2].T + m[:2, 3]

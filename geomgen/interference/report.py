@@ -72,11 +72,12 @@ def clearance_curves(results: list[PairResult], *, count: int = 8
     Returns:
         {(a, b): (phases (m,) deg, clearances (m,) mm)}; a colliding phase has clearance 0.
     """
-    ranked, kinds = [], set()
+    ranked: list[PairResult] = []
+    kinds: set[tuple[str, ...]] = set()
     for r in sorted((r for r in results if r.kind != "joint" and r.samples is not None),
                     key=lambda r: r.min_clearance_mm):
         kind = tuple(_family(n) for n in (r.a, r.b))      # one curve per kind of pair
         if kind not in kinds and len(ranked) < count:
             kinds.add(kind)
             ranked.append(r)
-    return {(r.a, r.b): r.samples for r in ranked}
+    return {(r.a, r.b): r.samples for r in ranked if r.samples is not None}

@@ -347,7 +347,7 @@ class _Pair:
                 self.q.narrow_seconds += secs
             if flat is not None:
                 hit = flat
-                if hit and planar.holds(self.prism, ma, mb):
+                if hit and self.prism is not None and planar.holds(self.prism, ma, mb):
                     self.contained = True
             else:
                 hit = narrow.collide(self.a, self.b, ma, mb, self.q)
@@ -425,12 +425,12 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
     k, n = grid.k, len(grid.phases)
     if pair.kind == "joint":
         # a turn about the common axis, bore and shaft round: the same state all round
-        nodes = [int(c) * k for c in np.unique(np.linspace(0, n - 1, 8).astype(int))]
-        for i in nodes:
+        checks = [int(c) * k for c in np.unique(np.linspace(0, n - 1, 8).astype(int))]
+        for i in checks:
             pc.colliding(i)
         if pc.hits:
             return _colliding_result(pc, [])
-        best = min(nodes, key=pc.distance)
+        best = min(checks, key=pc.distance)
         return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                           queries=pc.q, phases_evaluated=pc.evaluated())
     w0, w1 = _walk_range(pair, grid)
@@ -595,8 +595,8 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
     for _ in range(REFINE_BUDGET):
         best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
         tol = refine_tolerance(best)
-        at = next(t for t, n in enumerate(nodes) if pc.exact.get(n[0]) == best)
-        local = [t for t in (at - 1, at) if 0 <= t < len(b) and b[t] < best - tol
+        here = next(t for t, n in enumerate(nodes) if pc.exact.get(n[0]) == best)
+        local = [t for t in (here - 1, here) if 0 <= t < len(b) and b[t] < best - tol
                  and nodes[t + 1][0] - nodes[t][0] > 1]
         if local:                                # beside the best: halve the weaker side
             t = min(local, key=lambda t: (b[t], t))
@@ -665,4 +665,4 @@ def _colliding_result(pc: _Pair, ranges: list[tuple[int, int]]) -> PairResult:
         phase_ranges = sorted(phase_ranges + shifted)
     return PairResult(pc.pair.a, pc.pair.b, pc.pair.kind, -depth, float(g.fine[worst]), True,
                       pc.contained, phase_ranges, vol, None, pc.q, pc.evaluated(),
-                      tuple(map(float, centre)))
+                      (float(centre[0]), float(centre[1]), float(centre[2])))

@@ -86,7 +86,7 @@ def transmission_angle(fb: FourBar, pose: dict[str, np.ndarray]) -> np.ndarray:
 def grashof(fb: FourBar) -> str:
     """The Grashof class of the four-bar from its link lengths."""
     links = {"crank": fb.l1, "coupler": fb.l2, "follower": fb.l3, "frame": fb.l4}
-    s_name = min(links, key=links.get)
+    s_name = min(links, key=lambda k: links[k])
     lo, hi = min(links.values()), max(links.values())
     rest = sum(links.values()) - lo - hi
     if lo + hi > rest + 1e-9:

@@ -107,7 +107,8 @@ def manufacturing_section(workshop: Workshop, params: Params, files_of: dict[str
     mf = params.manufacturing
     parts = []
     for r in workshop.routes:
-        row: dict[str, Any] = {"part": r.part, "process": r.process, "material": r.material, "thickness_mm": r.thickness_mm,
+        row: dict[str, Any] = {"part": r.part, "process": r.process, "material": r.material,
+                               "thickness_mm": r.thickness_mm,
                "quantity": r.quantity, "files": files_of.get(r.part, [])}
         if r.stock:
             row["stock"] = [{"item": s.item, "cut_length_mm": s.length_mm, "drilling": list(s.drilling)}

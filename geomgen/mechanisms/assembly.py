@@ -124,7 +124,8 @@ class Assembly:
     def placements(self) -> dict[str, Placement]:
         """Each part's placement at phase 0."""
         poses = self.motion(np.zeros(1))
-        return {name: Placement(tuple(map(float, p.translate[0])), float(p.rotate_z[0]))
+        return {name: Placement((float(p.translate[0][0]), float(p.translate[0][1]), float(p.translate[0][2])),
+                                float(p.rotate_z[0]))
                 for name, p in poses.items()}
 
     def part(self, name: str) -> Part:

@@ -130,8 +130,7 @@ def build(p: PickupParams) -> Assembly:
                             allowed="link lengths that close ABCD at both poses") from None
     if lk.branch and lk.branch != branch:
         forced = solve_pose(fb, working["psi"], lk.branch)
-        jumps = None if forced is None else np.abs(np.angle(np.exp(1j * np.diff(forced["phi"]))))
-        if forced is None or np.any(jumps >= math.radians(5.0)):
+        if forced is None or np.any(np.abs(np.angle(np.exp(1j * np.diff(forced["phi"])))) >= math.radians(5.0)):
             raise GeometryError("the requested branch does not hold both poses with continuous crank motion",
                                 key="linkage.branch", allowed=f"0 or {branch}")
         branch, working = lk.branch, forced
@@ -200,7 +199,8 @@ def build(p: PickupParams) -> Assembly:
     for k in (-2, -1, 1, 2):
         zz = zc + k * bl.pitch
         m = _box((-e / 2, y_s, zz - e / 2), (e / 2, y_s + e, zz + e / 2)) + \
-            m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate((0.0, y_s + e + bl.stem, zz))
+            m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate(
+                (0.0, y_s + e + bl.stem, zz))
         neighbours.append(_solid(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", m, BLOCK_COLOR, "block"))
     parts += neighbours
     baffles = [_box_part(f"baffle_{side}", (-30.0, y_s, zc + sgn * bl.pitch / 2 - 1.0),
@@ -209,6 +209,7 @@ def build(p: PickupParams) -> Assembly:
     parts += baffles
 
     pose_pick = solve_pose(fb, np.array([psi_pick]), branch)
+    assert pose_pick is not None                   # the working range holds the pick-up pose
     E_pick = pose_pick["E"][0]
 
     def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
@@ -277,6 +278,7 @@ def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[
     ph = np.linspace(seg["return"][0], seg["return"][1], n)
     st = stage_values(p, ph)
     pose = solve_pose(fb, st["psi"], branch)
+    assert pose is not None                        # the return stroke lies in the working range
     u = fb.arm_dir(st["psi"])
     y_n = 60.0 + ef.body[1] + ef.plate_length - bl.edge / 2.0
     N = (pose["E"] + u * y_n) / 1000.0                          # m
@@ -316,7 +318,8 @@ def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[
             "dy_E_mm": {"published": pub.dy_E, "source": "seed 001, Tab. 2"},
             "crank_swing_deg": {"published": pub.phi0 - pub.phi1, "source": "seed 001: phi0 - phi1"},
             "min_clamp_force_N": {"published": bl.published_min_clamp_force, "source": "seed 001, eq. 14"},
-            "centring_margin_each_side_mm": {"published": bl.centring_margin, "source": "seed 001, section 3.3 (least)"}}
+            "centring_margin_each_side_mm": {"published": bl.centring_margin,
+                                             "source": "seed 001, section 3.3 (least)"}}
     return metrics, refs
 
 

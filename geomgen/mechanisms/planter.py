@@ -146,8 +146,8 @@ def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickne
     for q in parts:
         m = to_manifold(q)
         solid = m if solid is None else solid + m
-    shapes = [q.shape for q in parts]
-    shape = union(*shapes) if all(sh is not None for sh in shapes) else None
+    shapes = [q.shape for q in parts if q.shape is not None]
+    shape = union(*shapes) if len(shapes) == len(parts) else None
     return part_from_manifold(name, solid, profile=profile, thickness=thickness, color=color, kind=kind,
                               dxf=profile is not None, shape=shape)
 
@@ -172,7 +172,8 @@ def build(p: PlanterParams) -> Assembly:
     if abs(a1 + a2 - gt.Rd) > 1e-6:
         raise GeometryError(
             f"sun, idler and planet in line reach {a1 + a2:.4f} mm, not the carrier radius Rd = {gt.Rd:g} mm",
-            key="gear_train.Rd", allowed=f"{a1 + a2:.4f} mm, or tooth counts with m (z_sun + 2 z_idler + z_planet) / 2 = Rd")
+            key="gear_train.Rd",
+            allowed=f"{a1 + a2:.4f} mm, or tooth counts with m (z_sun + 2 z_idler + z_planet) / 2 = Rd")
     ratio = planet_turn_ratio(p)
     cyc = cam_cycle(p)
     state0 = arm_state(p, np.arange(0.0, 360.0, 0.25))
@@ -308,7 +309,8 @@ def build(p: PlanterParams) -> Assembly:
             out[f"idler_{k}"] = Poses(np.column_stack([I, np.full(n, z_gear[0])]), mesh_sun[k - 1] - idler_ratio * ph)
             # the arm turns as the planet does: (1 - z_sun / z_planet) of the carrier's turn
             arm_turn = -ratio * ph
-            out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z_gear[0])]), mesh_planet[k - 1] + arm_turn)
+            out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z_gear[0])]),
+                                               mesh_planet[k - 1] + arm_turn)
             zero = np.zeros(n)
             st = states[k]
             out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
@@ -449,7 +451,7 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
                       PairSpec(a, f"idler_{other}"), PairSpec(a, f"arm{other}/planet_gear")]
         pairs += [PairSpec("sun_gear", f"idler_{k}", "mesh", mesh_period),
                   PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period)]
-    for name, (S, k, info) in plug_info.items():
+    for name, (_, k, info) in plug_info.items():
         start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
         window = (start + 1.0, min(start + 170.0, 359.999))
         for part in ("back_duckbill", "front_duckbill"):

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -235,7 +236,7 @@ def build(p: SeedMeterParams) -> Assembly:
                             allowed=f"<= {zl['hopper'][1] - nd.d_bore / 2 - nd.wall - max(needle_z(p, 1)):.1f} mm")
     manifold_parts = {}
     for parity in (1, 2):
-        dims = dict(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1], needle_z=needle_z(p, parity),
+        dims: dict[str, Any] = dict(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1], needle_z=needle_z(p, parity),
                     L=nd.L, d_bore=nd.d_bore, needle_wall=nd.wall, cap=nd.cap, D_x=nd.D_x)
         try:
             solid = needle_manifold(**dims, tol=tol)

@@ -19,7 +19,8 @@ class Table(BaseModel):
     @classmethod
     def _no_booleans_for_numbers(cls, value, info: ValidationInfo):
         """true/false is not a number (pydantic would read it as 1 or 0)."""
-        if isinstance(value, bool) and cls.model_fields[info.field_name].annotation is not bool:
+        if isinstance(value, bool) and info.field_name is not None \
+                and cls.model_fields[info.field_name].annotation is not bool:
             raise ValueError("true/false given where a number is needed")
         return value
 

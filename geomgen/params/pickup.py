@@ -50,7 +50,8 @@ class Effector(Table):
     drop_stroke: Length = Field(description="cylinder II stroke, mm")
     plate_width: Length = Field(30.0, description="clamp plate width across the row, mm")
     body: tuple[float, float, float] = Field((60.0, 40.0, 26.0),
-                                             description="finger cylinder envelope: across the jaws, along the arm, across the row, mm")
+                                             description="finger cylinder envelope: across the jaws, along the arm, "
+                                                         "across the row, mm")
     fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")
 
 
