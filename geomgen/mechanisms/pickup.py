@@ -14,7 +14,8 @@ return stroke), lower, open to drop the block, lift, swing back.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from functools import partial
 
 import manifold3d as m3d
 import numpy as np
@@ -114,15 +115,58 @@ def _link(name: str, length: float, width: float, bores: list[tuple[float, float
     return replace(part, vertices=v, shape=shape)
 
 
-def build(p: PickupParams) -> Assembly:
-    """Build the pick-up device over one cycle.
+PIN_D = 8.0
+"""Pin diameter of the four-bar's joints, mm (bores add ``effector.fit_clearance``)."""
+LINK_T = 6.0
+"""Thickness of the frame plate, crank, follower and arm, mm."""
+Z_FRAME, Z_LINK, Z_ARM = -13.0, -6.5, 0.5
+"""Lateral (z) position of the frame plate, of the crank and follower, and of the arm, mm."""
+FRAME_W, LINK_W, ARM_W = 30.0, 20.0, 24.0
+"""Widths of the frame plate, of the crank and follower, and of the arm, mm."""
+CYL2_HALF, CYL2_LEN = 15.0, 60.0
+"""Cylinder II's envelope: half its section and its length along the arm, mm."""
+BOLT_D, BOLT_INSET = 4.0, 8.0
+"""The clamp plate's bolt bores and their distance from the plate's root, mm."""
+PAD_OVER = 5.0
+"""How far a pad reaches past the gripped block along the arm, mm."""
+STEM_R, STEM_SEGMENTS = 3.0, 32
+"""The seedling stem above a block (``block.stem`` high): its radius (mm) and facets."""
+TRAY_GAP = 0.5
+"""Gap between the held block's far face and the tray surface at pick-up, mm."""
+TRAY_HALF_X, TRAY_T, TRAY_HALF_Z = 150.0, 3.0, 200.0
+"""The tray's half length across the row, its thickness and its half length along the row, mm."""
+BAFFLE_HALF_X, BAFFLE_H, BAFFLE_T = 30.0, 30.0, 2.0
+"""A tray baffle's half length, height and thickness, mm."""
+BRANCH_JUMP_DEG = 5.0
+"""A crank step larger than this between poses means a forced branch is not continuous, deg."""
+SIDES = (("left", -1.0), ("right", 1.0))
 
-    Raises:
-        GeometryError: the four-bar cannot reach both poses, or the stages do not fit the cycle.
+
+@dataclass(frozen=True)
+class Layout:
+    """Where the pick-up's parts sit, from the linkage and the tray (mm, rad).
+
+    Attributes:
+        fb: the four-bar.  branch: its assembly branch.  working: its poses between pick-up
+            and upright.  psi_pick: the arm angle at pick-up, rad.  A: the follower's pivot.
+        zc: the effector's and the tray row's mid plane.  y_tip: the plate tips along the
+            arm from E.  y_s: the tray surface in the tray frame.  E_pick: E at pick-up.
     """
-    fb = four_bar(p)
-    lk, ef, bl, tol = p.linkage, p.effector, p.block, p.output.tolerance
-    psi_pick = math.radians(lk.tray_angle)
+
+    fb: FourBar
+    branch: int
+    working: dict
+    psi_pick: float
+    A: tuple[float, float]
+    zc: float
+    y_tip: float
+    y_s: float
+    E_pick: np.ndarray
+
+
+def _check_linkage(p: PickupParams, fb: FourBar, psi_pick: float) -> tuple[int, dict]:
+    """The assembly branch and its working poses; the template's branch if it holds."""
+    lk = p.linkage
     try:
         branch, working = working_range(fb, psi_pick, 0.0)
     except ValueError as exc:
@@ -130,138 +174,178 @@ def build(p: PickupParams) -> Assembly:
                             allowed="link lengths that close ABCD at both poses") from None
     if lk.branch and lk.branch != branch:
         forced = solve_pose(fb, working["psi"], lk.branch)
-        if forced is None or np.any(np.abs(np.angle(np.exp(1j * np.diff(forced["phi"])))) >= math.radians(5.0)):
+        if forced is None or np.any(np.abs(np.angle(np.exp(1j * np.diff(forced["phi"]))))
+                                    >= math.radians(BRANCH_JUMP_DEG)):
             raise GeometryError("the requested branch does not hold both poses with continuous crank motion",
                                 key="linkage.branch", allowed=f"0 or {branch}")
         branch, working = lk.branch, forced
-    segs = segments(p)
-    bore = 8.0 + ef.fit_clearance
-    t = 6.0
-    z_frame, z_link, z_arm = -13.0, -6.5, 0.5
-    zc = z_arm + t / 2.0                           # the effector's and the tray row's mid plane
+    return branch, working
 
-    parts: list[Part] = []
-    A = tuple(fb.A)
-    frame = _link("frame_plate", lk.l4, 30.0, [(0.0, 0.0), A], bore, t, z_frame, tol, FRAME_COLOR)
-    crank = _link("crank", lk.l1, 20.0, [(0.0, 0.0), (lk.l1, 0.0)], bore, t, z_link, tol, LINK_COLOR)
-    follower = _link("follower", lk.l3, 20.0, [(0.0, 0.0), (lk.l3, 0.0)], bore, t, z_link, tol, LINK_COLOR)
-    arm = _link("arm", lk.l5, 24.0, [(0.0, 0.0), (0.0, -lk.l2), (0.0, -lk.l5)], bore, t, z_arm, tol, LINK_COLOR)
-    parts += [frame, crank, follower, arm]
 
-    # end effector, local frame at E with the arm along -y
-    w = ef.plate_width
-    cyl2 = _box_part("cylinder_II", (-15.0, -60.0, zc - 15.0), (15.0, 0.0, zc + 15.0), EFFECTOR_COLOR, "envelope",
-                     catalogue=f"guide cylinder (cylinder II), stroke {ef.drop_stroke:g} mm, envelope 30 x 60 x 30 mm")
-    bx, by, bz = ef.body
-    finger = _box_part("finger_cylinder", (-bx / 2, -60.0 - by, zc - bz / 2), (bx / 2, -60.0, zc + bz / 2),
-                       EFFECTOR_COLOR, "envelope",
-                       catalogue=f"parallel finger cylinder, SMC MHZ2-20 class, bore {ef.bore:g} mm, "
-                                 f"envelope {bx:g} x {by:g} x {bz:g} mm")
-    y_tip = -60.0 - by - ef.plate_length
-    plates = {}
+def _layout(p: PickupParams) -> Layout:
+    fb = four_bar(p)
+    psi_pick = math.radians(p.linkage.tray_angle)
+    branch, working = _check_linkage(p, fb, psi_pick)
+    y_tip = -CYL2_LEN - p.effector.body[1] - p.effector.plate_length
+    pose_pick = solve_pose(fb, np.array([psi_pick]), branch)
+    assert pose_pick is not None                   # the working range holds the pick-up pose
+    A = (float(fb.A[0]), float(fb.A[1]))
+    return Layout(fb, branch, working, psi_pick, A, Z_ARM + LINK_T / 2.0, y_tip,
+                  y_tip - TRAY_GAP + p.linkage.tray_offset, pose_pick["E"][0])
+
+
+def _linkage_parts(p: PickupParams, lay: Layout) -> list[Part]:
+    """Frame plate, crank, follower and arm, cut from plate with pin bores."""
+    lk, tol = p.linkage, p.output.tolerance
+    bore = PIN_D + p.effector.fit_clearance
+    return [_link("frame_plate", lk.l4, FRAME_W, [(0.0, 0.0), lay.A], bore, LINK_T, Z_FRAME, tol, FRAME_COLOR),
+            _link("crank", lk.l1, LINK_W, [(0.0, 0.0), (lk.l1, 0.0)], bore, LINK_T, Z_LINK, tol, LINK_COLOR),
+            _link("follower", lk.l3, LINK_W, [(0.0, 0.0), (lk.l3, 0.0)], bore, LINK_T, Z_LINK, tol, LINK_COLOR),
+            _link("arm", lk.l5, ARM_W, [(0.0, 0.0), (0.0, -lk.l2), (0.0, -lk.l5)], bore, LINK_T, Z_ARM, tol,
+                  LINK_COLOR)]
+
+
+def _clamp_plates(p: PickupParams, lay: Layout) -> list[Part]:
+    """The two clamp plates, cut flat and stood on edge, each with its soft pad."""
+    ef, zc, y_tip, w = p.effector, lay.zc, lay.y_tip, p.effector.plate_width
     # a clamp plate is cut flat: its profile lies in (u, v) = (along the arm from the tip, across
     # the row), with two bores where it bolts to the finger's jaw, and it is stood up on edge
-    hole_r = (4.0 + ef.fit_clearance) / 2.0
+    hole_r = (BOLT_D + ef.fit_clearance) / 2.0
     rect = Contour(np.array([[0.0, -w / 2], [ef.plate_length, -w / 2], [ef.plate_length, w / 2], [0.0, w / 2]]),
                    np.zeros(4))
-    plate_prof = PlateProfile(rect, circles=(Circle(ef.plate_length - 8.0, -w / 4, hole_r),
-                                             Circle(ef.plate_length - 8.0, w / 4, hole_r)), label="clamp_plate")
-    flat = extrude_plate("clamp_plate", plate_prof, ef.plate_thickness, tol=tol, color=PLATE_COLOR, kind="plate")
-    for side, sgn in (("left", -1.0), ("right", 1.0)):
+    plate_prof = PlateProfile(rect, circles=(Circle(ef.plate_length - BOLT_INSET, -w / 4, hole_r),
+                                             Circle(ef.plate_length - BOLT_INSET, w / 4, hole_r)),
+                              label="clamp_plate")
+    flat = extrude_plate("clamp_plate", plate_prof, ef.plate_thickness, tol=p.output.tolerance, color=PLATE_COLOR,
+                         kind="plate")
+    stand = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, y_tip], [0.0, 1.0, 0.0, zc], [0.0, 0.0, 0.0, 1.0]])
+    out = []
+    for side, sgn in SIDES:
         # local x = 0 at the plate's inner face; placed at +-gap/2 by the motion
         v = flat.vertices
         x = v[:, 2] if sgn > 0 else -v[:, 2]
         stood = np.column_stack([x, y_tip + v[:, 0], zc + v[:, 1]])
         faces = flat.faces if sgn > 0 else flat.faces[:, ::-1]
         # the same placement without a mirror: the plate spans -t..0 in its own z on the left
-        stand = np.array([[0.0, 0.0, 1.0, 0.0], [1.0, 0.0, 0.0, y_tip], [0.0, 1.0, 0.0, zc], [0.0, 0.0, 0.0, 1.0]])
         z0 = 0.0 if sgn > 0 else -ef.plate_thickness
         shape = transformed(Shape((Prism(plate_prof, z0, ef.plate_thickness),)), stand)
-        plates[f"clamp_plate_{side}"] = replace(flat, name=f"clamp_plate_{side}",
-                                                vertices=np.ascontiguousarray(stood),
-                                                faces=np.ascontiguousarray(faces), shape=shape)
+        out.append(replace(flat, name=f"clamp_plate_{side}", vertices=np.ascontiguousarray(stood),
+                           faces=np.ascontiguousarray(faces), shape=shape))
         # the soft pad on the plate's inner face, over the block's height and a little more
         lo = (-ef.pad if sgn > 0 else 0.0, y_tip, zc - w / 2)
-        hi = (0.0 if sgn > 0 else ef.pad, y_tip + bl.edge + 5.0, zc + w / 2)
-        plates[f"pad_{side}"] = _box_part(f"pad_{side}", lo, hi, (0.1, 0.1, 0.1), "pad")
-    parts += [cyl2, finger, *plates.values()]
-    e = bl.edge
-    block_m = _box((-e / 2, y_tip, zc - e / 2), (e / 2, y_tip + e, zc + e / 2)) + \
-        m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate((0.0, y_tip + e + bl.stem, zc))
-    block = _solid("gripped_block", block_m, BLOCK_COLOR, "block")
-    parts.append(block)
+        hi = (0.0 if sgn > 0 else ef.pad, y_tip + p.block.edge + PAD_OVER, zc + w / 2)
+        out.append(_box_part(f"pad_{side}", lo, hi, (0.1, 0.1, 0.1), "pad"))
+    return out
 
-    # the tray at pick-up: surface 0.5 mm beyond the block's far face, the row along z
-    y_s = y_tip - 0.5 + lk.tray_offset
-    tray = _solid("tray", _box((-150.0, y_s - 3.0, zc - 200.0), (150.0, y_s, zc + 200.0)), TRAY_COLOR, "tray")
-    parts.append(tray)
-    neighbours = []
-    for k in (-2, -1, 1, 2):
-        zz = zc + k * bl.pitch
-        m = _box((-e / 2, y_s, zz - e / 2), (e / 2, y_s + e, zz + e / 2)) + \
-            m3d.Manifold.cylinder(bl.stem, 3.0, 3.0, 32).rotate((90.0, 0.0, 0.0)).translate(
-                (0.0, y_s + e + bl.stem, zz))
-        neighbours.append(_solid(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", m, BLOCK_COLOR, "block"))
-    parts += neighbours
-    baffles = [_box_part(f"baffle_{side}", (-30.0, y_s, zc + sgn * bl.pitch / 2 - 1.0),
-                         (30.0, y_s + 30.0, zc + sgn * bl.pitch / 2 + 1.0), FRAME_COLOR, "baffle")
-               for side, sgn in (("left", -1.0), ("right", 1.0))]
-    parts += baffles
 
-    pose_pick = solve_pose(fb, np.array([psi_pick]), branch)
-    assert pose_pick is not None                   # the working range holds the pick-up pose
-    E_pick = pose_pick["E"][0]
+def _effector_parts(p: PickupParams, lay: Layout) -> list[Part]:
+    """Cylinder II's and the finger cylinder's envelopes (bought), the clamp plates and pads."""
+    ef, zc = p.effector, lay.zc
+    cyl2 = _box_part("cylinder_II", (-CYL2_HALF, -CYL2_LEN, zc - CYL2_HALF), (CYL2_HALF, 0.0, zc + CYL2_HALF),
+                     EFFECTOR_COLOR, "envelope",
+                     catalogue=f"guide cylinder (cylinder II), stroke {ef.drop_stroke:g} mm, envelope "
+                               f"{2 * CYL2_HALF:g} x {CYL2_LEN:g} x {2 * CYL2_HALF:g} mm")
+    bx, by, bz = ef.body
+    finger = _box_part("finger_cylinder", (-bx / 2, -CYL2_LEN - by, zc - bz / 2), (bx / 2, -CYL2_LEN, zc + bz / 2),
+                       EFFECTOR_COLOR, "envelope",
+                       catalogue=f"parallel finger cylinder, SMC MHZ2-20 class, bore {ef.bore:g} mm, "
+                                 f"envelope {bx:g} x {by:g} x {bz:g} mm")
+    return [cyl2, finger, *_clamp_plates(p, lay)]
 
-    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
-        ph = np.asarray(phase_deg, dtype=float)
-        n = len(ph)
-        st = stage_values(p, ph)
-        pose = solve_pose(fb, st["psi"], branch)
-        if pose is None:
-            raise ValueError("four-bar out of reach within the cycle")
-        zero = np.zeros(n)
-        u = fb.arm_dir(st["psi"])
-        psi_deg = np.degrees(st["psi"])
-        out = {"frame_plate": fixed((0.0, 0.0, 0.0), 0.0, n),
-               "crank": Poses(np.zeros((n, 3)), np.degrees(pose["phi"])),
-               "follower": Poses(np.tile([A[0], A[1], 0.0], (n, 1)),
-                                 np.degrees(np.arctan2(pose["D"][:, 1] - A[1], pose["D"][:, 0] - A[0]))),
-               "arm": Poses(np.column_stack([pose["C"], zero]), psi_deg),
-               "cylinder_II": Poses(np.column_stack([pose["E"], zero]), psi_deg)}
-        eff = pose["E"] + u * st["ext"][:, None]
-        out["finger_cylinder"] = Poses(np.column_stack([eff, zero]), psi_deg)
-        side_dir = np.column_stack([np.cos(st["psi"]), np.sin(st["psi"])])     # local +x
-        for side, sgn in (("left", -1.0), ("right", 1.0)):
-            off = eff + side_dir * (sgn * st["gap"] / 2.0)[:, None]
-            out[f"clamp_plate_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
-            out[f"pad_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
-        held = st["held"]
-        b_pos = np.where(held[:, None], eff, E_pick[None, :])
-        b_rot = np.where(held, psi_deg, math.degrees(psi_pick))
-        out["gripped_block"] = Poses(np.column_stack([b_pos, zero]), b_rot)
-        for q in [tray, *neighbours, *baffles]:
-            out[q.name] = fixed((E_pick[0], E_pick[1], 0.0), math.degrees(psi_pick), n)
-        return out
 
-    seg = {nme: (a, b) for nme, a, b in segs}
+def _block(name: str, p: PickupParams, y0: float, z: float) -> Part:
+    """A substrate block from y0 along +y with its stem, centred on z (mm)."""
+    e, stem = p.block.edge, p.block.stem
+    m = _box((-e / 2, y0, z - e / 2), (e / 2, y0 + e, z + e / 2)) + \
+        m3d.Manifold.cylinder(stem, STEM_R, STEM_R, STEM_SEGMENTS).rotate((90.0, 0.0, 0.0)).translate(
+            (0.0, y0 + e + stem, z))
+    return _solid(name, m, BLOCK_COLOR, "block")
+
+
+def _tray_parts(p: PickupParams, lay: Layout) -> tuple[list[Part], list[str]]:
+    """The gripped block, and the tray at pick-up with its neighbouring blocks and baffles;
+    returns the parts and the names of those fixed with the tray."""
+    zc, y_s, pitch = lay.zc, lay.y_s, p.block.pitch
+    tray = _solid("tray", _box((-TRAY_HALF_X, y_s - TRAY_T, zc - TRAY_HALF_Z), (TRAY_HALF_X, y_s, zc + TRAY_HALF_Z)),
+                  TRAY_COLOR, "tray")
+    neighbours = [_block(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", p, y_s, zc + k * pitch)
+                  for k in (-2, -1, 1, 2)]
+    baffles = [_box_part(f"baffle_{side}", (-BAFFLE_HALF_X, y_s, zc + sgn * pitch / 2 - BAFFLE_T / 2),
+                         (BAFFLE_HALF_X, y_s + BAFFLE_H, zc + sgn * pitch / 2 + BAFFLE_T / 2), FRAME_COLOR, "baffle")
+               for side, sgn in SIDES]
+    fixed_parts = [tray, *neighbours, *baffles]
+    return [_block("gripped_block", p, lay.y_tip, zc), *fixed_parts], [q.name for q in fixed_parts]
+
+
+def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], phase_deg: np.ndarray
+                  ) -> dict[str, Poses]:
+    """Every part's poses at the phases (n,) deg: the four-bar, the effector on the arm, the
+    block held from closing to release, the tray fixed."""
+    fb, A = lay.fb, lay.A
+    ph = np.asarray(phase_deg, dtype=float)
+    n = len(ph)
+    st = stage_values(p, ph)
+    pose = solve_pose(fb, st["psi"], lay.branch)
+    if pose is None:
+        raise ValueError("four-bar out of reach within the cycle")
+    zero = np.zeros(n)
+    u = fb.arm_dir(st["psi"])
+    psi_deg = np.degrees(st["psi"])
+    out = {"frame_plate": fixed((0.0, 0.0, 0.0), 0.0, n),
+           "crank": Poses(np.zeros((n, 3)), np.degrees(pose["phi"])),
+           "follower": Poses(np.tile([A[0], A[1], 0.0], (n, 1)),
+                             np.degrees(np.arctan2(pose["D"][:, 1] - A[1], pose["D"][:, 0] - A[0]))),
+           "arm": Poses(np.column_stack([pose["C"], zero]), psi_deg),
+           "cylinder_II": Poses(np.column_stack([pose["E"], zero]), psi_deg)}
+    eff = pose["E"] + u * st["ext"][:, None]
+    out["finger_cylinder"] = Poses(np.column_stack([eff, zero]), psi_deg)
+    side_dir = np.column_stack([np.cos(st["psi"]), np.sin(st["psi"])])     # local +x
+    for side, sgn in SIDES:
+        off = eff + side_dir * (sgn * st["gap"] / 2.0)[:, None]
+        out[f"clamp_plate_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
+        out[f"pad_{side}"] = Poses(np.column_stack([off, zero]), psi_deg)
+    held = st["held"]
+    b_pos = np.where(held[:, None], eff, lay.E_pick[None, :])
+    b_rot = np.where(held, psi_deg, math.degrees(lay.psi_pick))
+    out["gripped_block"] = Poses(np.column_stack([b_pos, zero]), b_rot)
+    for name in tray_parts:
+        out[name] = fixed((lay.E_pick[0], lay.E_pick[1], 0.0), math.degrees(lay.psi_pick), n)
+    return out
+
+
+def _pairs(p: PickupParams, fixed_parts: list[str]) -> list[PairSpec]:
+    seg = {nme: (a, b) for nme, a, b in segments(p)}
     held_window = (seg["close"][1], seg["open"][0])
     movers = ["clamp_plate_left", "clamp_plate_right", "pad_left", "pad_right", "finger_cylinder", "arm", "cylinder_II"]
-    fixed_parts = ["tray", *[q.name for q in neighbours], *[q.name for q in baffles]]
     pairs = [PairSpec(a, b) for a in movers for b in fixed_parts]
     pairs += [PairSpec("gripped_block", b, "clearance", None, held_window) for b in fixed_parts if b != "tray"]
     pairs += [PairSpec("gripped_block", "tray", "clearance", None, (held_window[0] + 1.0, held_window[1]))]
     # at pick-up, before closing, the open pads must clear the block standing between them
-    pairs += [PairSpec(f"pad_{side}", "gripped_block", "clearance", None, (0.0, 0.0)) for side in ("left", "right")]
+    pairs += [PairSpec(f"pad_{side}", "gripped_block", "clearance", None, (0.0, 0.0)) for side, _ in SIDES]
     pairs += [PairSpec("arm", "frame_plate"), PairSpec("finger_cylinder", "frame_plate"),
               PairSpec("clamp_plate_left", "frame_plate"), PairSpec("clamp_plate_right", "frame_plate")]
+    return pairs
 
-    metrics, refs = _metrics(p, fb, branch, working)
-    derived = {"branch": branch, "frame_tilt_deg": -lk.theta2,
+
+def build(p: PickupParams) -> Assembly:
+    """Build the pick-up device over one cycle.
+
+    Raises:
+        GeometryError: the four-bar cannot reach both poses, or the stages do not fit the cycle.
+    """
+    lay = _layout(p)
+    segs = segments(p)
+    tray_parts, fixed_parts = _tray_parts(p, lay)
+    parts = [*_linkage_parts(p, lay), *_effector_parts(p, lay), *tray_parts]
+    motion = partial(pickup_motion, p, lay, tuple(fixed_parts))
+    metrics, refs = _metrics(p, lay.fb, lay.branch, lay.working)
+    derived = {"branch": lay.branch, "frame_tilt_deg": -p.linkage.theta2,
                "stages_deg": {nme: [a, b] for nme, a, b in segs},
-               "A_mm": list(map(float, A)), "E_pick_mm": list(map(float, E_pick)),
+               "A_mm": list(lay.A), "E_pick_mm": list(map(float, lay.E_pick)),
                "designed_contacts_not_swept": ["pads and plates on the gripped block (the grip)",
                                                "pins at A, B, C, D"]}
-    return Assembly("pickup", tuple(parts), motion, tuple(pairs), derived, metrics, refs, (), 360.0, {})
+    return Assembly("pickup", tuple(parts), motion, tuple(_pairs(p, fixed_parts)), derived, metrics, refs, (),
+                    360.0)
 
 
 def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:
