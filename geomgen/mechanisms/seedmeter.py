@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -27,8 +28,8 @@ from geomgen.params.seedmeter import SeedMeterParams
 from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
 from geomgen.parts.shape import StockCut, prism_shape
 from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
-from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
-from geomgen.profiles.gear import GearSpec, gear_outline, gear_specs, min_teeth_without_undercut, radii
+from geomgen.profiles.contour import Circle, Contour, PlateProfile, circle_contour
+from geomgen.profiles.gear import GearSpec, HalfTooth, gear_outline, gear_specs, min_teeth_without_undercut, radii
 from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
                                        mesh_rotation, working_pressure_angle)
 from geomgen.profiles.hopper import HopperSection, hopper_section
@@ -165,144 +166,183 @@ def _port_plate(p: SeedMeterParams) -> PlateProfile:
                         label="port_plate 300/60")
 
 
-def build(p: SeedMeterParams) -> Assembly:
-    """Build the whole seed meter.
+@dataclass(frozen=True)
+class Layout:
+    """Where the seed meter's parts sit and how they turn.
 
-    Raises:
-        GeometryError: the centre distance does not close, the planets, bores, needles or
-            hopper do not fit.
+    Attributes:
+        R1: carrier radius, mm.  phi0: needle angle to the planet's radius, deg.
+        ratio: the planet's absolute turn per carrier turn.
+        psi0: each planet's carrier angle at phase 0, deg.  mesh0: each planet gear's turn
+            at phase 0 that meshes it with the sun, deg.
+        z_of: lateral extent (z0, z1) of each right-hand part, mm (the left side mirrors it).
+        hopper_z0: the hopper's first face, mm.
     """
-    gt, cr, nd, mf, hp = p.gear_train, p.carrier, p.needles, p.manifold, p.hopper
-    tol = p.output.tolerance
+
+    R1: float
+    phi0: float
+    ratio: float
+    psi0: tuple[float, ...]
+    mesh0: tuple[float, ...]
+    z_of: dict[str, tuple[float, float]]
+    hopper_z0: float
+
+
+def seedmeter_motion(lay: Layout, phase_deg: np.ndarray) -> dict[str, Poses]:
+    """Every part's poses at the phases (n,) deg: the carrier turns clockwise, the planets and
+    their manifolds go round it, the sun, port plates, shells and hopper stay."""
+    ph = np.asarray(phase_deg, dtype=float)
+    n = len(ph)
+    out: dict[str, Poses] = {}
+    for i, a0 in enumerate(lay.psi0, start=1):
+        psi = kin.carrier_angles(a0, ph)
+        c = kin.planet_centres(lay.R1, psi)
+        xyz = np.column_stack([c, np.zeros(n)])
+        out[f"manifold_{i}"] = Poses(xyz, np.degrees(kin.needle_angles(psi, lay.phi0, lay.ratio)))
+        for side in SIDES:
+            zz = np.full(n, _z_place(side, lay.z_of["planet_gear"]))
+            out[f"{side}/planet_gear_{i}"] = Poses(np.column_stack([c, zz]), lay.mesh0[i - 1] - lay.ratio * ph)
+    for side in SIDES:
+        for name in ("sun_gear", "port_plate", "housing", "hopper_end_plate"):
+            out[f"{side}/{name}"] = fixed((0.0, 0.0, _z_place(side, lay.z_of[name])), 0.0, n)
+        out[f"{side}/carrier_plate"] = Poses(
+            np.tile([0.0, 0.0, _z_place(side, lay.z_of["carrier_plate"])], (n, 1)), -ph)
+    out["hopper"] = fixed((0.0, 0.0, lay.hopper_z0), 0.0, n)
+    return out
+
+
+def _gears(p: SeedMeterParams) -> tuple[GearSpec, GearSpec]:
+    """Sun and planet, checked: the centre distance closes and the train fits the carrier."""
+    gt = p.gear_train
     sun, planet = gear_specs(gt, [(gt.Z1, gt.x1), (gt.Z2, gt.x2)])
     check_centre_distance(sun, planet, gt.R1, key="gear_train.R1",
                           what=f"sun Z1 = {gt.Z1} and planet Z2 = {gt.Z2}")
     _check_layout(p, sun, planet)
-    zl = z_layout(p)
-    ratio = speed_ratio_planet(p)
-    warnings = []
-    sun_outline, sun_half = gear_outline(sun, tol)
-    planet_outline, planet_half = gear_outline(planet, tol)
-    for label, g, ht in (("sun", sun, sun_half), ("planet", planet, planet_half)):
-        if ht.undercut:
-            warnings.append(f"{label} gear: {g.z} teeth are undercut by the rack (fewer than "
-                            f"{min_teeth_without_undercut(g):.1f}); the root is cut as the rack would cut it")
+    return sun, planet
 
-    r_out = mf.d_inner / 2.0 + mf.wall
+
+def _hopper(p: SeedMeterParams, ratio: float) -> HopperSection:
+    gt, nd, hp = p.gear_train, p.needles, p.hopper
     try:
-        section = hopper_section(R1=gt.R1, L=nd.L, needle_radius=nd.d_bore / 2 + nd.wall,
-                                 phi0_deg=nd.phi0, Dc=hp.Dc, Hc=hp.Hc, clearance=hp.clearance,
-                                 wall=hp.wall, tol=tol, ratio=ratio)
+        return hopper_section(R1=gt.R1, L=nd.L, needle_radius=nd.d_bore / 2 + nd.wall,
+                              phi0_deg=nd.phi0, Dc=hp.Dc, Hc=hp.Hc, clearance=hp.clearance,
+                              wall=hp.wall, tol=p.output.tolerance, ratio=ratio)
     except ValueError as exc:
         raise GeometryError(str(exc), key="hopper.Hc") from None
 
-    psi0 = planet_start_angles(p)
-    carrier_prof = PlateProfile(
-        circle_contour(cr.outer_radius),
-        circles=(Circle(0.0, 0.0, (cr.sun_shaft_bore + cr.fit_clearance) / 2.0),
-                 *(Circle(gt.R1 * math.cos(math.radians(a)), gt.R1 * math.sin(math.radians(a)),
-                          (cr.planet_shaft_bore + cr.fit_clearance) / 2.0) for a in psi0)),
-        label="carrier_plate")
-    sun_prof = PlateProfile(sun_outline, circles=(Circle(0.0, 0.0, gt.sun_bore / 2.0),),
-                            label=f"sun_gear m{gt.m:g} z{gt.Z1}")
-    planet_prof = PlateProfile(planet_outline, circles=(Circle(0.0, 0.0, gt.planet_bore / 2.0),),
-                               label=f"planet_gear m{gt.m:g} z{gt.Z2}")
-    trough_outer, trough_holes = polygon_contours(section.trough)
-    end_prof = PlateProfile(strip_of_disc(hp.Dc / 2.0, section.bottom_y, section.top_y),
-                            label="hopper_end_plate")
-    housing_prof = PlateProfile(circle_contour(p.housing.R2),
-                                circles=(Circle(0.0, 0.0, p.housing.R2 - p.housing.wall),),
-                                label="planet_shell")
 
-    sun_part = extrude_plate("sun_gear", sun_prof, gt.b, tol=tol, color=SUN_COLOR, kind="gear")
-    planet_part = extrude_plate("planet_gear", planet_prof, gt.b, tol=tol, color=PLANET_COLOR, kind="gear")
-    carrier_part = extrude_plate("carrier_plate", carrier_prof, cr.thickness, tol=tol,
-                                 color=CARRIER_COLOR, kind="plate")
-    port_part = extrude_plate("port_plate", _port_plate(p), p.air_chamber.plate_thickness, tol=tol,
-                              color=PORT_COLOR, kind="plate")
-    end_part = extrude_plate("hopper_end_plate", end_prof, hp.wall, tol=tol, color=HOPPER_COLOR, kind="plate")
+def _profiles(p: SeedMeterParams, sun_outline: Contour, planet_outline: Contour, section: HopperSection,
+              psi0: list[float]) -> dict[str, PlateProfile]:
+    """The 2D profiles of the gears, carrier, hopper end plate, planet shell and hopper trough."""
+    gt, cr, hp = p.gear_train, p.carrier, p.hopper
+    trough_outer, trough_holes = polygon_contours(section.trough)
+    return {
+        "carrier_plate": PlateProfile(
+            circle_contour(cr.outer_radius),
+            circles=(Circle(0.0, 0.0, (cr.sun_shaft_bore + cr.fit_clearance) / 2.0),
+                     *(Circle(gt.R1 * math.cos(math.radians(a)), gt.R1 * math.sin(math.radians(a)),
+                              (cr.planet_shaft_bore + cr.fit_clearance) / 2.0) for a in psi0)),
+            label="carrier_plate"),
+        "sun_gear": PlateProfile(sun_outline, circles=(Circle(0.0, 0.0, gt.sun_bore / 2.0),),
+                                 label=f"sun_gear m{gt.m:g} z{gt.Z1}"),
+        "planet_gear": PlateProfile(planet_outline, circles=(Circle(0.0, 0.0, gt.planet_bore / 2.0),),
+                                    label=f"planet_gear m{gt.m:g} z{gt.Z2}"),
+        "hopper_end_plate": PlateProfile(strip_of_disc(hp.Dc / 2.0, section.bottom_y, section.top_y),
+                                         label="hopper_end_plate"),
+        "housing": PlateProfile(circle_contour(p.housing.R2),
+                                circles=(Circle(0.0, 0.0, p.housing.R2 - p.housing.wall),), label="planet_shell"),
+        "hopper": PlateProfile(trough_outer, holes=trough_holes, label="hopper"),
+    }
+
+
+def _plates(p: SeedMeterParams, prof: dict[str, PlateProfile], zl: dict[str, tuple[float, float]]
+            ) -> dict[str, Part]:
+    """Every part extruded from a profile, once (the sides and planets are copies)."""
+    gt, cr, hp, tol = p.gear_train, p.carrier, p.hopper, p.output.tolerance
     hz = zl["housing"]
-    housing_part = extrude_plate("housing", housing_prof, hz[1] - hz[0], tol=tol, color=HOUSING_COLOR,
-                                 kind="shell", dxf=False)
+    housing = extrude_plate("housing", prof["housing"], hz[1] - hz[0], tol=tol, color=HOUSING_COLOR,
+                            kind="shell", dxf=False)
     # the planet shell is cut from tube: no printer bed or sheet takes a ring of its size
-    housing_part = replace(housing_part, shape=prism_shape(housing_prof, hz[1] - hz[0], stock=StockCut(
+    housing = replace(housing, shape=prism_shape(prof["housing"], hz[1] - hz[0], stock=StockCut(
         f"tube D{2 * p.housing.R2:g} x {p.housing.wall:g}", hz[1] - hz[0])))
-    trough = extrude_plate("hopper", PlateProfile(trough_outer, holes=trough_holes, label="hopper"),
-                           zl["hopper"][1] - zl["hopper"][0], tol=tol, color=HOPPER_COLOR,
-                           kind="hopper", dxf=False)
+    return {
+        "sun_gear": extrude_plate("sun_gear", prof["sun_gear"], gt.b, tol=tol, color=SUN_COLOR, kind="gear"),
+        "planet_gear": extrude_plate("planet_gear", prof["planet_gear"], gt.b, tol=tol, color=PLANET_COLOR,
+                                     kind="gear"),
+        "carrier_plate": extrude_plate("carrier_plate", prof["carrier_plate"], cr.thickness, tol=tol,
+                                       color=CARRIER_COLOR, kind="plate"),
+        "port_plate": extrude_plate("port_plate", _port_plate(p), p.air_chamber.plate_thickness, tol=tol,
+                                    color=PORT_COLOR, kind="plate"),
+        "hopper_end_plate": extrude_plate("hopper_end_plate", prof["hopper_end_plate"], hp.wall, tol=tol,
+                                          color=HOPPER_COLOR, kind="plate"),
+        "housing": housing,
+        "hopper": extrude_plate("hopper", prof["hopper"], zl["hopper"][1] - zl["hopper"][0], tol=tol,
+                                color=HOPPER_COLOR, kind="hopper", dxf=False),
+    }
+
+
+def _manifolds(p: SeedMeterParams, zl: dict[str, tuple[float, float]]) -> dict[int, Part]:
+    """The needle manifold of odd (1) and even (2) planets: the same unless the rows are staggered."""
+    nd, mf, tol = p.needles, p.manifold, p.output.tolerance
     mz = zl["manifold"]
     if max(needle_z(p, 2)) + nd.d_bore / 2 + nd.wall > zl["hopper"][1]:
         raise GeometryError("staggered needle rows run past the hopper's end plates", key="needles.stagger",
                             allowed=f"<= {zl['hopper'][1] - nd.d_bore / 2 - nd.wall - max(needle_z(p, 1)):.1f} mm")
-    manifold_parts = {}
+    out = {}
     for parity in (1, 2):
-        dims: dict[str, Any] = dict(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1], needle_z=needle_z(p, parity),
-                    L=nd.L, d_bore=nd.d_bore, needle_wall=nd.wall, cap=nd.cap, D_x=nd.D_x)
+        dims: dict[str, Any] = dict(d_inner=mf.d_inner, wall=mf.wall, z0=mz[0], z1=mz[1],
+                                    needle_z=needle_z(p, parity), L=nd.L, d_bore=nd.d_bore, needle_wall=nd.wall,
+                                    cap=nd.cap, D_x=nd.D_x)
         try:
             solid = needle_manifold(**dims, tol=tol)
         except ValueError as exc:
             raise GeometryError(str(exc), key="needles.L") from None
-        manifold_parts[parity] = part_from_manifold("manifold", solid, profile=None, thickness=0.0,
-                                                    color=MANIFOLD_COLOR, kind="manifold",
-                                                    shape=needle_manifold_shape(**dims))
+        out[parity] = part_from_manifold("manifold", solid, profile=None, thickness=0.0, color=MANIFOLD_COLOR,
+                                         kind="manifold", shape=needle_manifold_shape(**dims))
         if not nd.stagger:
-            manifold_parts[2] = manifold_parts[1]
+            out[2] = out[1]
             break
+    return out
 
+
+def _named_parts(n: int, plates: dict[str, Part], manifolds: dict[int, Part]) -> list[Part]:
+    """Both sides' plates, the manifolds and the hopper, named, in their stable order."""
     parts: list[Part] = []
     for side in SIDES:
-        parts.append(replace(sun_part, name=f"{side}/sun_gear"))
-        parts += [replace(planet_part, name=f"{side}/planet_gear_{i}") for i in range(1, gt.N + 1)]
-        parts.append(replace(carrier_part, name=f"{side}/carrier_plate"))
-        parts.append(replace(port_part, name=f"{side}/port_plate"))
-        parts.append(replace(housing_part, name=f"{side}/housing"))
-        parts.append(replace(end_part, name=f"{side}/hopper_end_plate"))
-    parts += [replace(manifold_parts[2 - i % 2], name=f"manifold_{i}") for i in range(1, gt.N + 1)]
-    parts.append(trough)
+        parts.append(replace(plates["sun_gear"], name=f"{side}/sun_gear"))
+        parts += [replace(plates["planet_gear"], name=f"{side}/planet_gear_{i}") for i in range(1, n + 1)]
+        parts += [replace(plates[k], name=f"{side}/{k}")
+                  for k in ("carrier_plate", "port_plate", "housing", "hopper_end_plate")]
+    parts += [replace(manifolds[2 - i % 2], name=f"manifold_{i}") for i in range(1, n + 1)]
+    parts.append(plates["hopper"])
+    return parts
 
-    mesh0 = [math.degrees(mesh_rotation(gt.Z1, 0.0, gt.Z2, math.radians(a))) for a in psi0]
-    z_of = {"sun_gear": zl["gears"], "planet_gear": zl["gears"], "carrier_plate": zl["carrier_plate"],
-            "port_plate": zl["port_plate"], "housing": zl["housing"], "hopper_end_plate": zl["hopper_end_plate"]}
 
-    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
-        ph = np.asarray(phase_deg, dtype=float)
-        n = len(ph)
-        out: dict[str, Poses] = {}
-        for i, a0 in enumerate(psi0, start=1):
-            psi = kin.carrier_angles(a0, ph)
-            c = kin.planet_centres(gt.R1, psi)
-            xyz = np.column_stack([c, np.zeros(n)])
-            out[f"manifold_{i}"] = Poses(xyz, np.degrees(kin.needle_angles(psi, nd.phi0, ratio)))
-            for side in SIDES:
-                zz = np.full(n, _z_place(side, z_of["planet_gear"]))
-                out[f"{side}/planet_gear_{i}"] = Poses(np.column_stack([c, zz]), mesh0[i - 1] - ratio * ph)
-        for side in SIDES:
-            for name in ("sun_gear", "port_plate", "housing", "hopper_end_plate"):
-                out[f"{side}/{name}"] = fixed((0.0, 0.0, _z_place(side, z_of[name])), 0.0, n)
-            out[f"{side}/carrier_plate"] = Poses(
-                np.tile([0.0, 0.0, _z_place(side, z_of["carrier_plate"])], (n, 1)), -ph)
-        out["hopper"] = fixed((0.0, 0.0, zl["hopper"][0]), 0.0, n)
-        return out
-
-    pairs = _pairs(gt.N, 360.0 / gt.Z1)
-    rs, rp = radii(sun), radii(planet)
-    aw = working_pressure_angle(sun.alpha, sun.z, planet.z, sun.x, planet.x)
-    derived = {
-        "gears": {
-            name: {"teeth": g.z, "module_mm": g.m, "profile_shift": g.x,
+def _gear_data(sun: GearSpec, planet: GearSpec, halves: tuple[HalfTooth, HalfTooth]) -> dict[str, dict]:
+    return {name: {"teeth": g.z, "module_mm": g.m, "profile_shift": g.x,
                    "pitch_diameter_mm": 2 * rd.r, "base_diameter_mm": 2 * rd.rb,
                    "tip_diameter_mm": 2 * rd.ra, "root_diameter_mm": 2 * rd.rf,
                    "tooth_thinning_mm": g.thinning, "undercut": ht.undercut,
                    "min_teeth_without_undercut": min_teeth_without_undercut(g)}
-            for name, g, rd, ht in (("sun_gear", sun, rs, sun_half), ("planet_gear", planet, rp, planet_half))
-        },
+            for name, g, rd, ht in (("sun_gear", sun, radii(sun), halves[0]),
+                                    ("planet_gear", planet, radii(planet), halves[1]))}
+
+
+def _derived(p: SeedMeterParams, sun: GearSpec, planet: GearSpec, halves: tuple[HalfTooth, HalfTooth],
+             section: HopperSection, zl: dict[str, tuple[float, float]], ratio: float) -> dict[str, Any]:
+    """Computed dimensions for report.json (units in the key names)."""
+    gt, nd, hp, mf = p.gear_train, p.needles, p.hopper, p.manifold
+    r_out = mf.d_inner / 2.0 + mf.wall
+    aw = working_pressure_angle(sun.alpha, sun.z, planet.z, sun.x, planet.x)
+    return {
+        "gears": _gear_data(sun, planet, halves),
         "sun_planet_mesh": {
             "centre_distance_mm": gt.R1,
             "working_pressure_angle_deg": math.degrees(aw),
             "contact_ratio": contact_ratio(sun, planet),
             "backlash_mm": gt.backlash,
             # what the sampled outlines give: chords lie inside the flanks, adding up to ~2 tol
-            "backlash_of_sampled_profiles_mm": measure_backlash(sun, planet, gt.R1, tol),
+            "backlash_of_sampled_profiles_mm": measure_backlash(sun, planet, gt.R1, p.output.tolerance),
             "planet_speed_ratio": ratio,
         },
         "hopper": {
@@ -318,32 +358,63 @@ def build(p: SeedMeterParams) -> Assembly:
             "length_mm": zl["hopper"][1] - zl["hopper"][0],
         },
         "carrier_radius_mm": gt.R1,
-        "housing_margin_mm": p.housing.R2 - p.housing.wall - (gt.R1 + rp.ra),
+        "housing_margin_mm": p.housing.R2 - p.housing.wall - (gt.R1 + radii(planet).ra),
         "K": nd.L / gt.R1,
         "lateral_layout_mm": {k: list(v) for k, v in zl.items()},
     }
+
+
+def _adjacent_needles(p: SeedMeterParams, ratio: float) -> tuple[dict[str, Any], list[str]]:
+    """Whether neighbouring manifolds' needles point at each other (and where), with its warning."""
+    gt, nd = p.gear_train, p.needles
     # adjacent manifolds' needles point at each other when the leading one is at psi*
     spacing = 2.0 * gt.R1 * math.sin(math.pi / gt.N)
     psi_star = (90.0 + 180.0 / gt.N - nd.phi0) / (ratio - 1.0)
     needle_d = nd.d_bore + 2 * nd.wall
     crossing = 2.0 * nd.L > spacing and nd.stagger < needle_d
-    derived["adjacent_needles"] = {
-        "point_at_each_other_at_carrier_angle_deg": psi_star,
-        "reach_sum_mm": 2.0 * nd.L, "manifold_spacing_mm": spacing,
-        "rows_staggered_mm": nd.stagger, "cross": crossing,
-    }
-    if crossing:
-        warnings.append(
-            f"needles in the same rows on neighbouring manifolds point at each other when the leading "
-            f"manifold passes carrier angle {psi_star:g} deg: 2 L = {2 * nd.L:g} mm > {spacing:.1f} mm "
-            f"between manifolds (eq. 24 checks a needle against the neighbouring tube only); "
-            f"needles.stagger >= {needle_d:g} mm would let them pass between each other")
+    data = {"point_at_each_other_at_carrier_angle_deg": psi_star,
+            "reach_sum_mm": 2.0 * nd.L, "manifold_spacing_mm": spacing,
+            "rows_staggered_mm": nd.stagger, "cross": crossing}
+    warnings = [] if not crossing else [
+        f"needles in the same rows on neighbouring manifolds point at each other when the leading "
+        f"manifold passes carrier angle {psi_star:g} deg: 2 L = {2 * nd.L:g} mm > {spacing:.1f} mm "
+        f"between manifolds (eq. 24 checks a needle against the neighbouring tube only); "
+        f"needles.stagger >= {needle_d:g} mm would let them pass between each other"]
+    return data, warnings
+
+
+def build(p: SeedMeterParams) -> Assembly:
+    """Build the whole seed meter.
+
+    Raises:
+        GeometryError: the centre distance does not close, the planets, bores, needles or
+            hopper do not fit.
+    """
+    gt, tol = p.gear_train, p.output.tolerance
+    sun, planet = _gears(p)
+    zl = z_layout(p)
+    ratio = speed_ratio_planet(p)
+    sun_outline, sun_half = gear_outline(sun, tol)
+    planet_outline, planet_half = gear_outline(planet, tol)
+    warnings = [f"{label} gear: {g.z} teeth are undercut by the rack (fewer than "
+                f"{min_teeth_without_undercut(g):.1f}); the root is cut as the rack would cut it"
+                for label, g, ht in (("sun", sun, sun_half), ("planet", planet, planet_half)) if ht.undercut]
+    section = _hopper(p, ratio)
+    psi0 = planet_start_angles(p)
+    plates = _plates(p, _profiles(p, sun_outline, planet_outline, section, psi0), zl)
+    parts = _named_parts(gt.N, plates, _manifolds(p, zl))
+    mesh0 = tuple(math.degrees(mesh_rotation(gt.Z1, 0.0, gt.Z2, math.radians(a))) for a in psi0)
+    z_of = {"sun_gear": zl["gears"], "planet_gear": zl["gears"], "carrier_plate": zl["carrier_plate"],
+            "port_plate": zl["port_plate"], "housing": zl["housing"], "hopper_end_plate": zl["hopper_end_plate"]}
+    lay = Layout(gt.R1, p.needles.phi0, ratio, tuple(psi0), mesh0, z_of, zl["hopper"][0])
+    derived = _derived(p, sun, planet, (sun_half, planet_half), section, zl, ratio)
+    derived["adjacent_needles"], crossing = _adjacent_needles(p, ratio)
+    warnings += crossing
     metrics, refs = seedmeter_metrics(p, section)
     refs["K"] = {"published": 1.2, "source": "seed 002, section 3.3"}
     refs["hopper.overall_width_mm"] = {"published": 130.0, "source": "seed 002, section 3.3 (Dc)"}
-    data = SeedMeterData(section, tuple(psi0), ratio)
-    return Assembly("seedmeter", tuple(parts), motion, pairs, derived, metrics, refs, tuple(warnings),
-                    360.0, data)
+    return Assembly("seedmeter", tuple(parts), partial(seedmeter_motion, lay), _pairs(gt.N, 360.0 / gt.Z1),
+                    derived, metrics, refs, tuple(warnings), 360.0, SeedMeterData(section, tuple(psi0), ratio))
 
 
 def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:
