@@ -18,6 +18,7 @@ from __future__ import annotations
 import copy
 import math
 from dataclasses import dataclass, replace
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -32,7 +33,7 @@ from geomgen.params.planter import PlanterParams
 from geomgen.parts.shape import Rod, Shape, StockCut, translated, union
 from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold, to_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
-from geomgen.profiles.gear import gear_outline, gear_specs, radii
+from geomgen.profiles.gear import GearSpec, gear_outline, gear_specs, radii
 from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation
 from geomgen.profiles.shapes import polygon_contours
 
@@ -152,15 +153,128 @@ def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickne
                               dxf=profile is not None, shape=shape)
 
 
-def build(p: PlanterParams) -> Assembly:
-    """Build the planting mechanism.
+Z_CARRIER = (-7.0, -1.0)
+"""Lateral extent of the carrier plate, mm (the gears start at z = 0)."""
+Z_GAP = 1.0
+"""Axial gap between the stacked gears, arm plate, cam, lever and front plate, mm."""
+SHEET_GAP = 2.0
+"""Axial gap between the front plate and the duckbill sheets, mm."""
+SHAFT_WALL = 2.0
+"""Shaft bores are this much wider in radius than the pins, mm."""
+CARRIER_MARGIN = 6.0
+"""The carrier bar reaches this far past the planets' tip circles, mm."""
+ARM_HULL_R, LEVER_HULL_R, FRONT_HULL_R = 12.0, 7.0, 9.0
+"""Rounding of the arm plate, the back lever plate and the front plate about their points, mm."""
+FRONT_REACH, SLOT_SLACK = 8.0, 0.5
+"""The front plate reaches this far past the slot, which is this much longer each end than pin E travels, mm."""
+CAM_BORE_R = 3.0
+"""Radius of the cam's bore, mm."""
+ROD_W = 8.0
+"""Width of the push rod, mm."""
+MIN_CAM_BASE = 2.0
+"""Least base radius of the cam under the roller, mm."""
+STATE_STEP = 0.25
+"""Phase step of the arm state over a turn (metrics, slot, plots), deg."""
+ARM_PLATE_COLOR, ROD_COLOR, CAM_COLOR = (0.5, 0.5, 0.5), (0.3, 0.3, 0.3), (0.7, 0.7, 0.2)
+BACK_COLOR, FRONT_COLOR = (0.2, 0.6, 0.6), (0.6, 0.3, 0.6)
 
-    Raises:
-        GeometryError: the gear train does not close on Rd, or the cam law leaves the
-            arccos domain.
+
+@dataclass(frozen=True)
+class Layers:
+    """Lateral extent (z0, z1) of each layer of an arm and the train, mm."""
+
+    car: tuple[float, float]
+    gear: tuple[float, float]
+    arm: tuple[float, float]
+    cam: tuple[float, float]
+    back: tuple[float, float]
+    front: tuple[float, float]
+    sheet: tuple[float, float]
+
+
+def _layers(p: PlanterParams) -> Layers:
+    gt, t = p.gear_train, p.duckbill.plate_thickness
+    arm = (gt.b + Z_GAP, gt.b + Z_GAP + t)
+    cam = (arm[1] + Z_GAP, arm[1] + Z_GAP + t)
+    back = (cam[1] + Z_GAP, cam[1] + Z_GAP + t)
+    front = (back[1] + Z_GAP, back[1] + Z_GAP + t)
+    return Layers(Z_CARRIER, (0.0, gt.b), arm, cam, back, front,
+                  (front[1] + SHEET_GAP, front[1] + SHEET_GAP + p.duckbill.width))
+
+
+@dataclass(frozen=True)
+class Layout:
+    """How the planter's parts move (mm, deg).
+
+    Attributes:
+        Rd: carrier radius.  a1: sun-idler centre distance.  ratio: the planet's (and arm's)
+            turn per carrier turn.  idler_ratio: the idler's.  mesh_sun, mesh_planet: each
+            arm's idler and planet turn at phase 0 that mesh them.  C, D: the lever pivots in
+            the arm frame.  layers: the z layers.  plugs: name -> (spacing, arm, planting
+            info).  omega: carrier speed, rad/s.
     """
-    gt, dk, tol = p.gear_train, p.duckbill, p.output.tolerance
-    g = arm_geometry(p)
+
+    Rd: float
+    a1: float
+    ratio: float
+    idler_ratio: float
+    mesh_sun: tuple[float, float]
+    mesh_planet: tuple[float, float]
+    C: tuple[float, float]
+    D: tuple[float, float]
+    layers: Layers
+    plugs: dict[str, tuple[float, int, dict]]
+    omega: float
+
+
+def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[str, Poses]) -> None:
+    """Arm k's idler, planet, arm plate, cam, push rod and duckbills at the phases (n,) deg."""
+    n = len(ph)
+    z0 = lay.layers.gear[0]
+    # arm 2 is arm 1 half a turn later: its cam, lever and jaws run 180 deg behind
+    st = arm_state(p, ph - 180.0 * (k - 1))
+    ang = np.radians(-ph + 180.0 * (k - 1))
+    B = lay.Rd * np.column_stack([np.cos(ang), np.sin(ang)])
+    I = lay.a1 * np.column_stack([np.cos(ang), np.sin(ang)])
+    out[f"idler_{k}"] = Poses(np.column_stack([I, np.full(n, z0)]), lay.mesh_sun[k - 1] - lay.idler_ratio * ph)
+    # the arm turns as the planet does: (1 - z_sun / z_planet) of the carrier's turn
+    arm_turn = -lay.ratio * ph
+    out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z0)]), lay.mesh_planet[k - 1] + arm_turn)
+    zero = np.zeros(n)
+    out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
+    out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
+    out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
+    cpos = np.column_stack([B[:, 0] + lay.C[0], B[:, 1] + lay.C[1], zero])
+    dpos = np.column_stack([B[:, 0] + lay.D[0], B[:, 1] + lay.D[1], zero])
+    back = -np.degrees(st["theta1"]) + arm_turn
+    front = np.degrees(st["theta2"]) + arm_turn
+    out[f"arm{k}/back_duckbill_plate"] = Poses(cpos, back)
+    out[f"arm{k}/back_duckbill"] = Poses(cpos, back)
+    out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
+    out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
+
+
+def planter_motion(p: PlanterParams, lay: Layout, phase_deg: np.ndarray) -> dict[str, Poses]:
+    """Every part's poses at the phases (n,) deg: the carrier turns clockwise with both arms,
+    the planted plugs stand in the ground, which moves back past the machine."""
+    ph = np.asarray(phase_deg, dtype=float)
+    n = len(ph)
+    out = {"sun_gear": fixed((0.0, 0.0, lay.layers.gear[0]), 0.0, n),
+           "carrier_plate": Poses(np.tile([0.0, 0.0, lay.layers.car[0]], (n, 1)), -ph)}
+    for k in (1, 2):
+        _arm_poses(p, lay, k, ph, out)
+    z_row = (lay.layers.sheet[0] + lay.layers.sheet[1]) / 2.0
+    for name, (S, k, info) in lay.plugs.items():
+        # fixed in the ground, which moves back past the machine at v; arm 2 plants one
+        # spacing further on, half a turn later
+        x = info["plant_x"] + S * (k - 1) - info["v"] * np.radians(ph) / lay.omega
+        out[name] = Poses(np.column_stack([x, np.full(n, info["bottom_y"]), np.full(n, z_row)]), np.zeros(n))
+    return out
+
+
+def _train(p: PlanterParams) -> tuple[tuple[GearSpec, GearSpec, GearSpec], float, float]:
+    """Sun, idler and planet, checked to close on Rd; and the two centre distances, mm."""
+    gt = p.gear_train
     sun, idler, planet = gear_specs(gt, [(gt.z_sun, 0.0), (gt.z_idler, 0.0), (gt.z_planet, 0.0)])
     if gt.z_planet != gt.z_sun:
         raise GeometryError("the planet must have the sun's tooth count so that the arm stays level",
@@ -174,175 +288,141 @@ def build(p: PlanterParams) -> Assembly:
             f"sun, idler and planet in line reach {a1 + a2:.4f} mm, not the carrier radius Rd = {gt.Rd:g} mm",
             key="gear_train.Rd",
             allowed=f"{a1 + a2:.4f} mm, or tooth counts with m (z_sun + 2 z_idler + z_planet) / 2 = Rd")
-    ratio = planet_turn_ratio(p)
-    cyc = cam_cycle(p)
-    state0 = arm_state(p, np.arange(0.0, 360.0, 0.25))
-    cam = synthesise(cyc, g.s_closed, p.cam.roller_radius, direction=-1.0)
+    return (sun, idler, planet), a1, a2
+
+
+def _cam(p: PlanterParams, g: kin.ArmGeometry) -> tuple[CamProfile, list[str]]:
+    """The cam synthesised for the template's law, and warnings on its pressure angle and undercut."""
+    cam = synthesise(cam_cycle(p), g.s_closed, p.cam.roller_radius, direction=-1.0)
     warnings = []
     if cam.max_pressure_angle_deg > p.cam.max_pressure_angle:
         warnings.append(f"cam pressure angle reaches {cam.max_pressure_angle_deg:.1f} deg, above "
                         f"{p.cam.max_pressure_angle:g} deg")
     if cam.undercut:
         warnings.append("the cam's convex pitch radius drops below the roller radius: undercut")
-    if g.s_closed - p.cam.roller_radius <= 2.0:
-        raise GeometryError("the roller does not fit: the cam's base radius would be under 2 mm",
-                            key="cam.roller_radius", allowed=f"< {g.s_closed - 2.0:.2f} mm")
+    if g.s_closed - p.cam.roller_radius <= MIN_CAM_BASE:
+        raise GeometryError(f"the roller does not fit: the cam's base radius would be under {MIN_CAM_BASE:g} mm",
+                            key="cam.roller_radius", allowed=f"< {g.s_closed - MIN_CAM_BASE:.2f} mm")
+    return cam, warnings
 
-    # z layers (mm)
-    z_car = (-7.0, -1.0)
-    z_gear = (0.0, gt.b)
-    z_arm = (gt.b + 1.0, gt.b + 1.0 + dk.plate_thickness)
-    z_cam = (z_arm[1] + 1.0, z_arm[1] + 1.0 + dk.plate_thickness)
-    z_back = (z_cam[1] + 1.0, z_cam[1] + 1.0 + dk.plate_thickness)
-    z_front = (z_back[1] + 1.0, z_back[1] + 1.0 + dk.plate_thickness)
-    z_sheet = (z_front[1] + 2.0, z_front[1] + 2.0 + dk.width)
+
+def _train_parts(p: PlanterParams, specs: tuple[GearSpec, GearSpec, GearSpec], a1: float,
+                 lay: Layers) -> list[Part]:
+    """Sun, both idlers, both planets and the carrier bar through A and both B."""
+    gt, dk, tol = p.gear_train, p.duckbill, p.output.tolerance
     pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
-
-    # gears
-    parts: list[Part] = []
-    gear_parts = {}
-    for key, spec in (("sun_gear", sun), ("idler", idler), ("planet", planet)):
+    gears = {}
+    for key, spec in zip(("sun_gear", "idler", "planet"), specs):
         outline, _ = gear_outline(spec, tol)
-        prof = PlateProfile(outline, circles=(Circle(0.0, 0.0, dk.pin_diameter / 2.0 + 2.0),),
+        prof = PlateProfile(outline, circles=(Circle(0.0, 0.0, dk.pin_diameter / 2.0 + SHAFT_WALL),),
                             label=f"{key} m{gt.m:g} z{spec.z}")
-        gear_parts[key] = extrude_plate(key, prof, gt.b, tol=tol, color=GEAR_COLOR, kind="gear")
-    parts.append(gear_parts["sun_gear"])
-    parts += [replace(gear_parts["idler"], name=f"idler_{k}") for k in (1, 2)]
-    parts += [replace(gear_parts["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)]
+        gears[key] = extrude_plate(key, prof, gt.b, tol=tol, color=GEAR_COLOR, kind="gear")
+    car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(specs[2]).ra + CARRIER_MARGIN)
+    car_holes = [Circle(x, 0.0, pin_r + SHAFT_WALL) for x in (-gt.Rd, -a1, 0.0, a1, gt.Rd)]
+    return [gears["sun_gear"], *(replace(gears["idler"], name=f"idler_{k}") for k in (1, 2)),
+            *(replace(gears["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)),
+            _plate("carrier_plate", car_poly, car_holes, lay.car[1] - lay.car[0], tol, CARRIER_COLOR,
+                   "plate", "carrier_plate")]
 
-    # carrier: a bar through A and both B, bores for the shafts
-    car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(planet).ra + 6.0)
-    car_holes = [Circle(x, 0.0, pin_r + 2.0) for x in (-gt.Rd, -a1, 0.0, a1, gt.Rd)]
-    parts.append(_plate("carrier_plate", car_poly, car_holes, z_car[1] - z_car[0], tol, CARRIER_COLOR,
-                        "plate", "carrier_plate"))
 
-    # per-arm parts, in the arm frame
-    C, D = g.C, g.D
-    E0 = tuple(kin.pin_E(g, np.zeros(1))[0])
-    F0 = (C[0] - g.L2 * math.cos(g.alpha), C[1] + g.L2 * math.sin(g.alpha))
-    arm_poly = _hull([(0.0, 0.0), C, D], 12.0)
-    # the pivot pins C and D are pressed into the arm plate: their bores are the pins' own diameter
-    press_r = dk.pin_diameter / 2.0
-    arm_plate = _plate("arm_plate", arm_poly, [Circle(0.0, 0.0, pin_r + 2.0), Circle(*C, press_r), Circle(*D, press_r)],
-                       dk.plate_thickness, tol, (0.5, 0.5, 0.5), "plate", "arm_plate")
-    cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
-                        np.zeros(len(cam.working)))
-    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, 3.0),), label="cam"),
-                             dk.plate_thickness, tol=tol, color=(0.7, 0.7, 0.2), kind="cam")
-    rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), 8.0),
-                                  shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)])
-    rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, (0.3, 0.3, 0.3), "plate", "push_rod")
-    # back duckbill: lever plate C-F-E with a bore at C and a pin at E, and its sheet C -> Q
-    Qc = kin.tips(g, np.zeros(1), np.zeros(1))[1][0]
-    Pc = kin.tips(g, np.zeros(1), np.zeros(1))[0][0]
-    rel = lambda pt, o: (pt[0] - o[0], pt[1] - o[1])   # noqa: E731
-    back_plate = _plate("back_plate", _hull([(0.0, 0.0), rel(F0, C), rel(E0, C)], 7.0),
-                        [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, (0.2, 0.6, 0.6), "plate",
-                        "back_duckbill_plate")
-    pin = _pin(*rel(E0, C), z_back[0], z_front[1], dk.pin_diameter, tol)
-    back_sheet = _sheet("back_sheet", (0.0, 0.0), rel(Qc, C), dk.thickness, dk.width, tol, (0.2, 0.6, 0.6))
-    # front duckbill: plate around D with the slot for E, and its sheet D -> P
-    th1_all = state0["theta1"]
-    e_rel = kin.pin_E(g, th1_all) - np.asarray(D)
+def _rel(pt, o) -> tuple[float, float]:
+    return (pt[0] - o[0], pt[1] - o[1])
+
+
+def _front_plate(p: PlanterParams, g: kin.ArmGeometry, state0: dict[str, np.ndarray], E0: tuple) -> Part:
+    """The front duckbill plate about D, with the slot pin E runs in over the cycle."""
+    dk, tol, D = p.duckbill, p.output.tolerance, g.D
+    pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
+    e_rel = kin.pin_E(g, state0["theta1"]) - np.asarray(D)
     r_e = np.hypot(e_rel[:, 0], e_rel[:, 1])
-    u = np.asarray(rel(E0, D)) / math.hypot(*rel(E0, D))
-    slot_a = tuple(u * (r_e.min() - 0.5))
-    slot_b = tuple(u * (r_e.max() + 0.5))
+    u = np.asarray(_rel(E0, D)) / math.hypot(*_rel(E0, D))
+    slot_a = tuple(u * (r_e.min() - SLOT_SLACK))
+    slot_b = tuple(u * (r_e.max() + SLOT_SLACK))
     slot = _band(slot_a, slot_b, 0.0).buffer(pin_r, quad_segs=16) if r_e.max() - r_e.min() > 0 else \
         shapely.Point(slot_a).buffer(pin_r)
-    front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + 8.0))], 9.0).difference(slot)
-    front_plate = _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol,
-                         (0.6, 0.3, 0.6), "plate", "front_duckbill_plate")
-    front_sheet = _sheet("front_sheet", (0.0, 0.0), rel(Pc, D), dk.thickness, dk.width, tol, (0.6, 0.3, 0.6))
+    front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + FRONT_REACH))], FRONT_HULL_R).difference(slot)
+    return _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol,
+                  FRONT_COLOR, "plate", "front_duckbill_plate")
 
+
+def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: dict[str, np.ndarray],
+                z: Layers) -> dict[str, Part]:
+    """One arm's parts in the arm frame, at their z layers, before they are named per arm."""
+    dk, tol, C, D = p.duckbill, p.output.tolerance, g.C, g.D
+    pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
+    E0 = tuple(kin.pin_E(g, np.zeros(1))[0])
+    F0 = (C[0] - g.L2 * math.cos(g.alpha), C[1] + g.L2 * math.sin(g.alpha))
+    # the pivot pins C and D are pressed into the arm plate: their bores are the pins' own diameter
+    press_r = dk.pin_diameter / 2.0
+    arm_plate = _plate("arm_plate", _hull([(0.0, 0.0), C, D], ARM_HULL_R),
+                       [Circle(0.0, 0.0, pin_r + SHAFT_WALL), Circle(*C, press_r), Circle(*D, press_r)],
+                       dk.plate_thickness, tol, ARM_PLATE_COLOR, "plate", "arm_plate")
+    cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
+                        np.zeros(len(cam.working)))
+    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, CAM_BORE_R),), label="cam"),
+                             dk.plate_thickness, tol=tol, color=CAM_COLOR, kind="cam")
+    rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), ROD_W),
+                                  shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)])
+    rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, ROD_COLOR, "plate", "push_rod")
+    # back duckbill: lever plate C-F-E with a bore at C and a pin at E, and its sheet C -> Q
+    Pc, Qc = (t[0] for t in kin.tips(g, np.zeros(1), np.zeros(1)))
+    back_plate = _plate("back_plate", _hull([(0.0, 0.0), _rel(F0, C), _rel(E0, C)], LEVER_HULL_R),
+                        [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, BACK_COLOR, "plate",
+                        "back_duckbill_plate")
+    pin = _pin(*_rel(E0, C), z.back[0], z.front[1], dk.pin_diameter, tol)
     # the pivot pins C and D stand on the arm plate, through both duckbill plates
-    pivots = [_pin(x, y, z_arm[0], z_front[1], dk.pin_diameter, tol) for x, y in (C, D)]
-    arm_body = _merge("arm", [_shift_z(arm_plate, z_arm[0]), *pivots], "arm", (0.5, 0.5, 0.5),
-                      profile=arm_plate.profile, thickness=arm_plate.thickness)
-    # pin E stands in the back lever plate (it drives the front plate's slot)
-    lever = _merge("back_duckbill_plate", [_shift_z(back_plate, z_back[0]), pin], "plate", back_plate.color,
-                   profile=back_plate.profile, thickness=back_plate.thickness)
-    arm_parts = {}
-    for k in (1, 2):
-        col = ARM_COLORS[k - 1]
-        arm_parts[k] = {
-            "arm_plate": replace(arm_body, name=f"arm{k}/arm_plate", color=col),
-            "cam": replace(_shift_z(cam_part, z_cam[0]), name=f"arm{k}/cam"),
-            "push_rod": replace(_shift_z(rod, z_cam[0]), name=f"arm{k}/push_rod"),
-            "back_duckbill_plate": replace(lever, name=f"arm{k}/back_duckbill_plate"),
-            "front_duckbill_plate": replace(_shift_z(front_plate, z_front[0]), name=f"arm{k}/front_duckbill_plate"),
-            "back_duckbill": replace(_shift_z(back_sheet, z_sheet[0]), name=f"arm{k}/back_duckbill", color=col),
-            "front_duckbill": replace(_shift_z(front_sheet, z_sheet[0]), name=f"arm{k}/front_duckbill", color=col),
-        }
-        parts += list(arm_parts[k].values())
+    pivots = [_pin(x, y, z.arm[0], z.front[1], dk.pin_diameter, tol) for x, y in (C, D)]
+    return {
+        "arm_plate": _merge("arm", [_shift_z(arm_plate, z.arm[0]), *pivots], "arm", ARM_PLATE_COLOR,
+                            profile=arm_plate.profile, thickness=arm_plate.thickness),
+        "cam": _shift_z(cam_part, z.cam[0]),
+        "push_rod": _shift_z(rod, z.cam[0]),
+        # pin E stands in the back lever plate (it drives the front plate's slot)
+        "back_duckbill_plate": _merge("back_duckbill_plate", [_shift_z(back_plate, z.back[0]), pin], "plate",
+                                      back_plate.color, profile=back_plate.profile, thickness=back_plate.thickness),
+        "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0), z.front[0]),
+        "back_duckbill": _shift_z(_sheet("back_sheet", (0.0, 0.0), _rel(Qc, C), dk.thickness, dk.width, tol,
+                                         BACK_COLOR), z.sheet[0]),
+        "front_duckbill": _shift_z(_sheet("front_sheet", (0.0, 0.0), _rel(Pc, D), dk.thickness, dk.width, tol,
+                                          FRONT_COLOR), z.sheet[0]),
+    }
 
-    # planted plugs, one per spacing and arm, standing where the tips are lowest
-    omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
-    spacings = list(p.operation.spacings)
+
+def _arm_parts(bodies: dict[str, Part]) -> dict[int, dict[str, Part]]:
+    """Both arms' parts, named ``arm<k>/...``; the arm plate and the sheets take the arm's colour."""
+    coloured = ("arm_plate", "back_duckbill", "front_duckbill")
+    return {k: {key: replace(part, name=f"arm{k}/{key}", color=ARM_COLORS[k - 1] if key in coloured else part.color)
+                for key, part in bodies.items()} for k in (1, 2)}
+
+
+def _plugs(p: PlanterParams, paths: dict) -> tuple[list[Part], dict[str, tuple[float, int, dict]]]:
+    """The planted plugs, one per spacing and arm, standing where the tips are lowest."""
+    tol = p.output.tolerance
     plug = part_from_manifold("plug", cylinder_z(p.plug.diameter / 2.0, 0.0, p.plug.height, tol).rotate(
         (-90.0, 0.0, 0.0)), profile=None, thickness=0.0, color=PLUG_COLOR, kind="plug")
-    paths = _tip_paths(p, g, spacings, omega)
-    plug_info = {}
-    for S in spacings:
-        info = paths[S]
+    parts, info = [], {}
+    for S in p.operation.spacings:
         for k in (1, 2):
             name = f"plug_{S:g}/arm{k}"
             parts.append(replace(plug, name=name))
-            plug_info[name] = (S, k, info)
+            info[name] = (S, k, paths[S])
+    return parts, info
 
-    mesh_sun = [math.degrees(mesh_rotation(gt.z_sun, 0.0, gt.z_idler, math.radians(180.0 * (k - 1)))) for k in (1, 2)]
-    mesh_planet = [math.degrees(mesh_rotation(gt.z_idler, math.radians(mesh_sun[k - 1]), gt.z_planet,
-                                              math.radians(180.0 * (k - 1)))) for k in (1, 2)]
-    idler_ratio = 1.0 + gt.z_sun / gt.z_idler
 
-    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
-        ph = np.asarray(phase_deg, dtype=float)
-        n = len(ph)
-        # arm 2 is arm 1 half a turn later: its cam, lever and jaws run 180 deg behind
-        states = {1: arm_state(p, ph), 2: arm_state(p, ph - 180.0)}
-        out = {"sun_gear": fixed((0.0, 0.0, z_gear[0]), 0.0, n),
-               "carrier_plate": Poses(np.tile([0.0, 0.0, z_car[0]], (n, 1)), -ph)}
-        for k in (1, 2):
-            ang = np.radians(-ph + 180.0 * (k - 1))
-            B = gt.Rd * np.column_stack([np.cos(ang), np.sin(ang)])
-            I = a1 * np.column_stack([np.cos(ang), np.sin(ang)])
-            out[f"idler_{k}"] = Poses(np.column_stack([I, np.full(n, z_gear[0])]), mesh_sun[k - 1] - idler_ratio * ph)
-            # the arm turns as the planet does: (1 - z_sun / z_planet) of the carrier's turn
-            arm_turn = -ratio * ph
-            out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z_gear[0])]),
-                                               mesh_planet[k - 1] + arm_turn)
-            zero = np.zeros(n)
-            st = states[k]
-            out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
-            out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
-            out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
-            cpos = np.column_stack([B[:, 0] + C[0], B[:, 1] + C[1], zero])
-            dpos = np.column_stack([B[:, 0] + D[0], B[:, 1] + D[1], zero])
-            back = -np.degrees(st["theta1"]) + arm_turn
-            front = np.degrees(st["theta2"]) + arm_turn
-            out[f"arm{k}/back_duckbill_plate"] = Poses(cpos, back)
-            out[f"arm{k}/back_duckbill"] = Poses(cpos, back)
-            out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
-            out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
-        z_row = (z_sheet[0] + z_sheet[1]) / 2.0
-        for name, (S, k, info) in plug_info.items():
-            # fixed in the ground, which moves back past the machine at v; arm 2 plants one
-            # spacing further on, half a turn later
-            x = info["plant_x"] + S * (k - 1) - info["v"] * np.radians(ph) / omega
-            out[name] = Poses(np.column_stack([x, np.full(n, info["bottom_y"]), np.full(n, z_row)]), np.zeros(n))
-        return out
-
-    pairs = _pairs(plug_info, 360.0 / gt.z_sun, arm_parts)
-    metrics = _metrics(p, g, paths, state0, omega)
-    pw = p.cam
-    derived = {
+def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSpec, GearSpec], a1: float,
+             a2: float, cam: CamProfile) -> dict[str, Any]:
+    """Computed dimensions for report.json (units in the key names)."""
+    gt, pw = p.gear_train, p.cam
+    sun, idler, planet = specs
+    Pc, Qc = (t[0] for t in kin.tips(g, np.zeros(1), np.zeros(1)))
+    return {
         "front_duckbill_length_mm": g.L5,
         "theta_o1_deg": math.degrees(g.theta_o1), "theta_o2_deg": math.degrees(g.theta_o2),
         "closed_tip_mm": list(map(float, Qc)),
         "closed_tip_gap_mm": float(np.hypot(*(Pc - Qc))),
         "roller_closed_mm": g.s_closed, "roller_reach_mm": list(g.s_range),
         "gear_train": {"sun_idler_mm": a1, "idler_planet_mm": a2, "carrier_radius_mm": gt.Rd,
-                       "planet_turn_per_carrier_turn": ratio,
+                       "planet_turn_per_carrier_turn": planet_turn_ratio(p),
                        "contact_ratio_sun_idler": contact_ratio(sun, idler),
                        "contact_ratio_idler_planet": contact_ratio(idler, planet)},
         "cam": {"law": pw.law, "pitch_base_radius_mm": g.s_closed, "roller_radius_mm": pw.roller_radius,
@@ -353,11 +433,42 @@ def build(p: PlanterParams) -> Assembly:
                                       "pin E in the front plate's slot", "pivots C and D on the arm plate",
                                       "arm plate on its planet shaft"],
     }
+
+
+def _layout(p: PlanterParams, g: kin.ArmGeometry, a1: float, plugs: dict, omega: float) -> Layout:
+    gt = p.gear_train
+    mesh_sun = tuple(math.degrees(mesh_rotation(gt.z_sun, 0.0, gt.z_idler, math.radians(180.0 * (k - 1))))
+                     for k in (1, 2))
+    mesh_planet = tuple(math.degrees(mesh_rotation(gt.z_idler, math.radians(mesh_sun[k - 1]), gt.z_planet,
+                                                   math.radians(180.0 * (k - 1)))) for k in (1, 2))
+    return Layout(gt.Rd, a1, planet_turn_ratio(p), 1.0 + gt.z_sun / gt.z_idler, (mesh_sun[0], mesh_sun[1]),
+                  (mesh_planet[0], mesh_planet[1]), g.C, g.D, _layers(p), plugs, omega)
+
+
+def build(p: PlanterParams) -> Assembly:
+    """Build the planting mechanism.
+
+    Raises:
+        GeometryError: the gear train does not close on Rd, or the cam law leaves the
+            arccos domain.
+    """
+    gt = p.gear_train
+    g = arm_geometry(p)
+    specs, a1, a2 = _train(p)
+    state0 = arm_state(p, np.arange(0.0, 360.0, STATE_STEP))
+    cam, warnings = _cam(p, g)
+    layers = _layers(p)
+    arm_parts = _arm_parts(_arm_bodies(p, g, cam, state0, layers))
+    omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
+    paths = _tip_paths(p, g, list(p.operation.spacings), omega)
+    plug_parts, plug_info = _plugs(p, paths)
+    parts = [*_train_parts(p, specs, a1, layers), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
+    motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega))
     references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
                   "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
-    data = PlanterData(paths, cam, state0)
-    return Assembly("planter", tuple(parts), motion, pairs, derived, metrics, references, tuple(warnings),
-                    360.0, data)
+    return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
+                    _derived(p, g, specs, a1, a2, cam), _metrics(p, g, paths, state0, omega), references,
+                    tuple(warnings), 360.0, PlanterData(paths, cam, state0))
 
 
 def _area(xy: np.ndarray) -> float:
