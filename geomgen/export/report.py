@@ -103,6 +103,40 @@ def _rows_table(title: str, rows: list[dict], ref: dict | None) -> list[str]:
     return out
 
 
+def _interference_md(inter: dict[str, Any] | None) -> list[str]:
+    """The interference verdict and the table of pairs, closest first."""
+    if not inter:
+        return []
+    out: list[str] = []
+    verdict = "**collides**" if inter["collides"] else "clear"
+    st = inter["stats"]
+    out += ["## Interference", "",
+            f"{len(inter['pairs'])} pairs checked over the whole cycle: {verdict}; smallest clearance "
+            f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). The sweep sampled every "
+            f"{inter['step_deg']:g} deg ({inter['phases']} phases), then advanced pair by pair as far as "
+            f"the parts' computed speeds allow, {st['phases_evaluated']} checked phases in all "
+            f"({st['queries']['distance'] + st['queries']['planar_distance']} distance and "
+            f"{st['queries']['collide'] + st['queries']['planar_overlap']} contact queries, "
+            f"{st['queries']['planar_distance'] + st['queries']['planar_overlap']} of them in 2D "
+            f"against a plate).",
+            "", st["guarantee"], "",
+            "| a | b | kind | min clearance (mm) | certified min (mm) | at phase (deg) | collides |",
+            "|---|---|---|---|---|---|---|"]
+    for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
+        flag = "**yes**" if pr["collides"] else "no"
+        if pr.get("contained"):
+            flag += " (one inside the other)"
+        if pr["collides"]:
+            runs = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in pr["colliding_phases_deg"])
+            flag += f", phases {runs} deg, {pr['penetration_volume_mm3']:.1f} mm³"
+        cert = pr.get("certified_min_clearance_mm")
+        cert = f"{cert:.3f}" if cert is not None else ("by symmetry" if pr["kind"] == "joint" else "")
+        out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | {cert} | "
+                   f"{pr['phase_deg']:g} | {flag} |")
+    out.append("")
+    return out
+
+
 def _workshop_md(mf: dict[str, Any] | None) -> list[str]:
     """The bill of materials, the routes and the nested sheets as Markdown tables."""
     if not mf:
@@ -174,34 +208,7 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
         out.append("")
         for k, rows in tables.items():
             out += _rows_table(k, rows, data["references"].get(k))
-    inter = data.get("interference")
-    if inter:
-        verdict = "**collides**" if inter["collides"] else "clear"
-        st = inter["stats"]
-        out += ["## Interference", "",
-                f"{len(inter['pairs'])} pairs checked over the whole cycle: {verdict}; smallest clearance "
-                f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). The sweep sampled every "
-                f"{inter['step_deg']:g} deg ({inter['phases']} phases), then advanced pair by pair as far as "
-                f"the parts' computed speeds allow, {st['phases_evaluated']} checked phases in all "
-                f"({st['queries']['distance'] + st['queries']['planar_distance']} distance and "
-                f"{st['queries']['collide'] + st['queries']['planar_overlap']} contact queries, "
-                f"{st['queries']['planar_distance'] + st['queries']['planar_overlap']} of them in 2D "
-                f"against a plate).",
-                "", st["guarantee"], "",
-                "| a | b | kind | min clearance (mm) | certified min (mm) | at phase (deg) | collides |",
-                "|---|---|---|---|---|---|---|"]
-        for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
-            flag = "**yes**" if pr["collides"] else "no"
-            if pr.get("contained"):
-                flag += " (one inside the other)"
-            if pr["collides"]:
-                runs = ", ".join(f"{lo:g}-{hi:g}" for lo, hi in pr["colliding_phases_deg"])
-                flag += f", phases {runs} deg, {pr['penetration_volume_mm3']:.1f} mm³"
-            cert = pr.get("certified_min_clearance_mm")
-            cert = f"{cert:.3f}" if cert is not None else ("by symmetry" if pr["kind"] == "joint" else "")
-            out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | {cert} | "
-                       f"{pr['phase_deg']:g} | {flag} |")
-        out.append("")
+    out += _interference_md(data.get("interference"))
     out += _workshop_md(data.get("manufacturing"))
     out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]
     out += [f"| {p['name']} | {p['kind']} | {p['volume_mm3']:.1f} | {p['triangles']} |" for p in data["parts"]]
