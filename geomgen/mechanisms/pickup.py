@@ -338,7 +338,7 @@ def build(p: PickupParams) -> Assembly:
     tray_parts, fixed_parts = _tray_parts(p, lay)
     parts = [*_linkage_parts(p, lay), *_effector_parts(p, lay), *tray_parts]
     motion = partial(pickup_motion, p, lay, tuple(fixed_parts))
-    metrics, refs = _metrics(p, lay.fb, lay.branch, lay.working)
+    metrics, refs = pickup_metrics(p, lay.fb, lay.branch, lay.working)
     derived = {"branch": lay.branch, "frame_tilt_deg": -p.linkage.theta2,
                "stages_deg": {nme: [a, b] for nme, a, b in segs},
                "A_mm": list(lay.A), "E_pick_mm": list(map(float, lay.E_pick)),
@@ -348,7 +348,13 @@ def build(p: PickupParams) -> Assembly:
                     360.0)
 
 
-def _metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:
+def pickup_metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:
+    """Metrics of the pick-up device on its branch, and the paper's figures beside them.
+
+    Returns:
+        (metrics, references): metrics with units in their names; references keyed like the
+        metrics, each ``{"published": ..., "source": ...}``.
+    """
     ef, bl, cy, pub = p.effector, p.block, p.cycle, p.published
     E = working["E"]
     phi = np.unwrap(working["phi"])

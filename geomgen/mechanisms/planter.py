@@ -464,10 +464,9 @@ def build(p: PlanterParams) -> Assembly:
     plug_parts, plug_info = _plugs(p, paths)
     parts = [*_train_parts(p, specs, a1, layers), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
     motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega))
-    references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
-                  "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
+    metrics, references = planter_metrics(p, g, paths, state0, omega)
     return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
-                    _derived(p, g, specs, a1, a2, cam), _metrics(p, g, paths, state0, omega), references,
+                    _derived(p, g, specs, a1, a2, cam), metrics, references,
                     tuple(warnings), 360.0, PlanterData(paths, cam, state0))
 
 
@@ -492,7 +491,13 @@ def _tip_paths(p: PlanterParams, g: kin.ArmGeometry, spacings: list[float], omeg
     return out
 
 
-def _metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict, omega: float) -> dict:
+def planter_metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict, omega: float
+                    ) -> tuple[dict, dict]:
+    """Metrics of the planter per spacing with its design goals, and the paper's figures beside them.
+
+    Returns:
+        (metrics, references): as ``seedmeter_metrics`` and ``pickup_metrics``.
+    """
     op, plug = p.operation, p.plug
     ph = np.arange(0.0, 360.0, 0.25)
     h, _, _ = lift(cam_cycle(p), ph)
@@ -541,9 +546,12 @@ def _metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict, omega:
                                                  "note": "the two arms' duckbills: see interference"},
             },
         })
-    return {"spacings": rows, "plants_per_min": op.plants_per_min, "carrier_speed_rad_s": omega,
-            "cycle_period_s": 2.0 * math.pi / omega,
-            "rotation_convention": "carrier turns clockwise seen from +z; the paper's eq. 13 writes +sin"}
+    metrics = {"spacings": rows, "plants_per_min": op.plants_per_min, "carrier_speed_rad_s": omega,
+               "cycle_period_s": 2.0 * math.pi / omega,
+               "rotation_convention": "carrier turns clockwise seen from +z; the paper's eq. 13 writes +sin"}
+    references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
+                  "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
+    return metrics, references
 
 
 def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSpec, ...]:
