@@ -10,7 +10,6 @@ import trimesh
 
 from geomgen.export.dxf import write_sheet_dxf
 from geomgen.export.oserrors import write_bytes, write_text
-from geomgen.export.step import write_step
 from geomgen.export.stl import check_mesh
 from geomgen.manufacturing.bom import COLUMNS
 from geomgen.manufacturing.plan import Workshop
@@ -68,6 +67,7 @@ def step_solids(assembly: Assembly, workshop: Workshop) -> list[tuple[str, Shape
 
 def write_assembly_step(assembly: Assembly, solids: list[tuple[str, Shape]], path: Path) -> list[dict]:
     """Write ``assembly.step``; returns ``{name, volume_mm3}`` of each solid (of the part's mesh, mm^3)."""
+    from geomgen.export.step import write_step     # OpenCascade takes ~1 s to import: only when needed
     placements = assembly.placements
     write_step([(name, shape, placements[name]) for name, shape in solids], path)
     return [{"name": name, "volume_mm3": assembly.part(name).volume} for name, _ in solids]
