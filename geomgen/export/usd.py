@@ -17,9 +17,11 @@ from pxr import Gf, Tf, Usd, UsdGeom, UsdValidation, Vt
 from geomgen.export.oserrors import from_message, quiet
 
 from geomgen.mechanisms.assembly import Assembly
-from geomgen.units import METERS_PER_UNIT
 
 _PRIM_NAME = re.compile(r"[^A-Za-z0-9_]")
+
+METERS_PER_UNIT = 0.001
+"""The stage's unit is the millimetre, as in every geomgen file."""
 
 
 def prim_path(root: str, part_name: str) -> str:
