@@ -21,6 +21,7 @@ import shapely
 import trimesh
 
 from conftest import ROOT, TEMPLATES
+from geomgen.cli import main
 from geomgen.manufacturing.routes import PROCESSES
 from geomgen.pipeline import run
 
@@ -294,25 +295,24 @@ def test_step_is_ap214_with_true_circles_and_named_solids(outputs):
     ("nesting_gap", "-1.0", "manufacturing.nesting_gap"),
     ("baffle", '"PETG"\nspoke = "steel"', "manufacturing.materials.spoke"),
 ])
-def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, setting, value, key):
+def test_bad_manufacturing_settings_exit_2_and_write_nothing(tmp_path, capsys, setting, value, key):
     text = _set((TEMPLATES / "pickup.toml").read_text(), setting, value)
     src = tmp_path / "bad.toml"
     src.write_text(text)
     out = tmp_path / "o"
-    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "generate", str(src), "--out", str(out), "-q"],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2, r.stderr
-    assert key in r.stderr and "allowed" in r.stderr, r.stderr
+    assert main(["generate", str(src), "--out", str(out), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert key in err and "allowed" in err, err
     assert not out.exists()
 
 
-def test_gap_narrower_than_the_kerf_is_refused(tmp_path):
+def test_gap_narrower_than_the_kerf_is_refused(tmp_path, capsys):
     text = _set(_set((TEMPLATES / "pickup.toml").read_text(), "kerf", "0.2"), "nesting_gap", "0.1")
     src = tmp_path / "bad.toml"
     src.write_text(text)
-    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "check", str(src), "--out", str(tmp_path / "o")],
-                       capture_output=True, text=True, timeout=300)
-    assert r.returncode == 2 and "manufacturing.nesting_gap" in r.stderr, r.stderr
+    assert main(["check", str(src), "--out", str(tmp_path / "o"), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "manufacturing.nesting_gap" in err, err
 
 
 def test_a_part_too_big_for_every_route_is_a_warning(tmp_path):
