@@ -80,7 +80,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     Args:
         params_path: the TOML parameter file.
         out_dir: the output folder; default ``out/<file stem>``.
-        formats: which of ``stl``, ``dxf``, ``usd`` to write.
+        formats: which of ``stl`` (with print/), ``dxf`` (with sheets/), ``usd``, ``step`` to write.
         report_only: write only report.json and report.md (``geomgen check``).
         step_deg: phase step of the interference sweep; default the file's ``output.sweep_step``.
         force: write into a non-empty folder geomgen did not write, beside its files.
