@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 import spyrrow
 
 ORIENTATIONS = (0.0, 90.0, 180.0, 270.0)
@@ -30,11 +29,13 @@ class NestItem:
         key: identifies the outline (the first part's name).
         outline: (n, 2) polygon holding the part, counter-clockwise, mm.
         parts: the part names, one per copy.
+        area_mm2: the part's own area (its holes taken out), for the sheet's utilisation.
     """
 
     key: str
     outline: np.ndarray
     parts: tuple[str, ...]
+    area_mm2: float
 
 
 @dataclass(frozen=True)
@@ -108,10 +109,10 @@ def nest(items: list[NestItem], sheet: tuple[float, float], gap: float, *, evalu
         keep.sort(key=lambda t: (round(t[3][:, 0].min(), 6), round(t[3][:, 1].min(), 6), t[0]))
         placements = []
         area = 0.0
-        for key, rot, off, xy in keep:
+        for key, rot, off, _ in keep:
             name = left[key].pop(0)
             placements.append(Placement(name, key, rot, (off[0] + gap, off[1] + gap)))
-            area += shapely.Polygon(xy).area
+            area += by_key[key].area_mm2
         corner = np.vstack([xy for *_, xy in keep]).max(axis=0) + 2.0 * gap
         sheets.append(Sheet((float(sheet[0]), float(sheet[1])), tuple(placements), area / (sheet[0] * sheet[1]),
                             (float(min(corner[0], sheet[0])), float(min(corner[1], sheet[1])))))

@@ -6,11 +6,11 @@ Pure: the exporters write what this plans (``geomgen.export.workshop``).
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable
 
 from geomgen.manufacturing.nesting import NestItem, Sheet, nest
-from geomgen.manufacturing.routes import Route, outline_polygon, route_parts
+from geomgen.manufacturing.routes import Route, route_parts
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import Params
 from geomgen.profiles.contour import profile_area
@@ -48,13 +48,15 @@ def print_file_names(stem: str, pieces: int) -> tuple[str, ...]:
 
 def laser_groups(assembly: Assembly, routes: tuple[Route, ...]) -> dict[tuple[str, float], list[NestItem]]:
     """The laser parts by (material, thickness), identical outlines as one item with several parts."""
-    groups: dict[tuple[str, float], dict[int, list[str]]] = {}
+    groups: dict[tuple[str, float], dict[int, NestItem]] = {}
     for r in routes:
-        if r.process == "laser" and r.fits and r.thickness_mm is not None:
+        if r.process == "laser" and r.outline is not None and r.thickness_mm is not None:
             part = assembly.part(r.part)
-            groups.setdefault((r.material, r.thickness_mm), {}).setdefault(id(part.profile), []).append(part.name)
-    return {key: [NestItem(names[0], outline_polygon(assembly.part(names[0])), tuple(names))
-                  for names in same.values()] for key, same in groups.items()}
+            same = groups.setdefault((r.material, r.thickness_mm), {})
+            item = same.get(id(part.profile))
+            same[id(part.profile)] = replace(item, parts=(*item.parts, r.part)) if item is not None else \
+                NestItem(r.part, r.outline, (r.part,), _area(assembly, r.part))
+    return {key: list(same.values()) for key, same in groups.items()}
 
 
 def plan_workshop(assembly: Assembly, params: Params, *, safe_name: Callable[[str], str],
@@ -79,9 +81,6 @@ def plan_workshop(assembly: Assembly, params: Params, *, safe_name: Callable[[st
         for (material, thickness), items in laser_groups(assembly, routes).items():
             nested = nest(items, mf.sheet, mf.nesting_gap, evaluations=mf.nesting_evaluations)
             for k, sheet in enumerate(nested, start=1):
-                area = sum(_area(assembly, pl.part) for pl in sheet.placements)
-                sheet = Sheet(sheet.size_mm, sheet.placements, area / (sheet.size_mm[0] * sheet.size_mm[1]),
-                              sheet.used_mm)
                 path = f"sheets/{_slug(material)}_{thickness:g}mm_{k}.dxf"
                 sheets.append(NestedSheet(material, thickness, sheet, path))
     return Workshop(routes, print_files, tuple(sheets))

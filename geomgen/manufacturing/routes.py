@@ -60,6 +60,7 @@ class Route:
         stock: pieces cut from bar or tube (a ``stock`` part, or pins in a laser or printed part).
         catalogue: what to order for a ``bought`` part.
         printed: the print pieces of a ``print`` part.
+        outline: the polygon a ``laser`` part is fitted and nested by (``outline_polygon``), mm.
         fits: False when no route takes the part (see ``note``).
         note: why a part has no route, or how it is split.
     """
@@ -72,6 +73,7 @@ class Route:
     stock: tuple[StockCut, ...] = ()
     catalogue: str = ""
     printed: PrintPlan | None = field(default=None, compare=False)
+    outline: np.ndarray | None = field(default=None, compare=False, repr=False)
     fits: bool = True
     note: str = ""
 
@@ -118,9 +120,9 @@ def route_part(part: Part, settings: ManufacturingSettings, material: str, tol: 
     if not made_primitives(part.shape).add:
         return Route(part.name, "stock", material, None, stock=cuts)
     sheet, bed, gap = settings.sheet, settings.printer_bed, settings.nesting_gap
-    laser_ok = part.dxf and fits_sheet(outline_polygon(part), sheet, gap)
-    if laser_ok:
-        return Route(part.name, "laser", material, part.thickness, stock=cuts)
+    outline = outline_polygon(part) if part.dxf else None
+    if outline is not None and fits_sheet(outline, sheet, gap):
+        return Route(part.name, "laser", material, part.thickness, stock=cuts, outline=outline)
     plan = plan_print(part.shape, bed, tol)
     if plan is not None:
         note = f"printed in {len(plan.pieces)} segments joined by {plan.dowels} dowels" if len(plan.pieces) > 1 else ""
