@@ -12,10 +12,14 @@ import argparse
 import sys
 import traceback
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from geomgen import __version__
 from geomgen.export.oserrors import WriteError
 from geomgen.params import ParamError
+
+if TYPE_CHECKING:
+    from geomgen.timings import Timings
 
 EXIT_OK, EXIT_INTERFERENCE, EXIT_INVALID, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
 
@@ -87,6 +91,22 @@ def _step(text: str) -> float:
     return value
 
 
+def _write_timings(path: Path, timings: "Timings") -> str | None:
+    """The run's stage times as JSON at ``path`` (the user's file, outside the output
+    folder); returns why it could not be written, or None."""
+    import json
+
+    from geomgen.export.oserrors import write_text
+    data = timings.as_dict()
+    data["stages_s"] = {k: round(v, 6) for k, v in data["stages_s"].items()}
+    data["total_s"] = round(data["total_s"], 6)
+    try:
+        write_text(path, json.dumps(data, indent=2) + "\n")
+    except OSError as exc:
+        return f"cannot write the timings file: {exc}"
+    return None
+
+
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="geomgen",
@@ -107,6 +127,9 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("-q", "--quiet", action="store_true", help="no progress on the terminal")
         p.add_argument("--force", action="store_true",
                        help="write into a non-empty folder geomgen did not write (its files are kept)")
+        p.add_argument("--timings", type=Path, metavar="FILE",
+                       help="write each stage's wall time to FILE as JSON: {\"total_s\", \"stages_s\": "
+                            "{stage: seconds}} (not part of the output folder)")
 
     g = sub.add_parser("generate", help="write every part, the USD stage and the report",
                        description="Write STL and DXF parts, print-ready STLs, nested sheets, the STEP "
@@ -143,12 +166,18 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_OK
 
     from geomgen.pipeline import run
+    from geomgen.timings import Timings
     progress = _Progress(not args.quiet)
+    timings = Timings()
+    if args.timings is not None and not args.timings.resolve().parent.is_dir():
+        print(f"geomgen: error: cannot write the timings file {args.timings}: its folder does not exist "
+              "(nothing was written)", file=sys.stderr)
+        return EXIT_ENVIRONMENT
     try:
         result = run(args.params, args.out,
                      formats=getattr(args, "formats", ("stl", "dxf", "usd", "step")),
                      report_only=args.command == "check", step_deg=args.step, force=args.force,
-                     progress=progress)
+                     progress=progress, timings=timings)
     except ParamError as exc:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)
@@ -166,6 +195,11 @@ def main(argv: list[str] | None = None) -> int:
               file=sys.stderr)
         return EXIT_INTERNAL
     progress.done()
+    if args.timings is not None:
+        failed = _write_timings(args.timings, timings)
+        if failed:
+            print(f"geomgen: error: {failed} (the output in {result.out_dir} was written)", file=sys.stderr)
+            return EXIT_ENVIRONMENT
     report = result.report
     for w in report.get("warnings", []):
         print(f"geomgen: warning: {w}", file=sys.stderr)

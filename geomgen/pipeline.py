@@ -27,6 +27,7 @@ from geomgen.mechanisms import registry
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params import ParamError, Params, load_params
 from geomgen.profiles.kerf import KerfError, kerf_offset
+from geomgen.timings import Timings
 
 FORMATS = ("stl", "dxf", "usd", "step")
 
@@ -74,7 +75,7 @@ class Result:
 
 def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, ...] = FORMATS,
         report_only: bool = False, step_deg: float | None = None, force: bool = False,
-        progress: Progress = _quiet) -> Result:
+        progress: Progress = _quiet, timings: Timings | None = None) -> Result:
     """Generate every output of a parameter file into ``out_dir``.
 
     Args:
@@ -85,17 +86,21 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         step_deg: phase step of the interference sweep; default the file's ``output.sweep_step``.
         force: write into a non-empty folder geomgen did not write, beside its files.
         progress: called with a stage name as the run goes.
+        timings: where to add each stage's wall time (``geomgen.timings``), if given.
 
     Raises:
         ParamError: invalid input; nothing is written.
         WriteError: the output folder cannot be written (no space, read-only, no permission,
             its parent missing); nothing is changed.
     """
+    tm = timings if timings is not None else Timings()
     progress("reading parameters")
-    params = load_params(params_path)
+    with tm.stage("parameters"):
+        params = load_params(params_path)
     name = str(params_path)
     try:
-        assembly = build(params)
+        with tm.stage("parts"):
+            assembly = build(params)
     except ParamError as exc:
         raise exc.with_file(name) from None
     target = Path(out_dir) if out_dir is not None else Path("out") / Path(params_path).stem
@@ -109,18 +114,21 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         _check_kerf(assembly, params, name)       # before the sweep: it is refused either way
     progress("workshop routes and nesting")
     try:
-        workshop = plan_workshop(assembly, params, safe_name=safe_name,
-                                 nest_sheets="dxf" in formats and not report_only)
+        with tm.stage("workshop"):
+            workshop = plan_workshop(assembly, params, safe_name=safe_name,
+                                     nest_sheets="dxf" in formats and not report_only)
     except ParamError as exc:
         raise exc.with_file(name) from None
     if out_dir is not None:                 # out/ is made when missing; a folder the user names is not
         _check_parent(target)
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
-    results = sweep(assembly, phases, progress=progress)
+    with tm.stage("sweep"):
+        results = sweep(assembly, phases, progress=progress)
     after_sweep = registry.get(assembly.mechanism).after_sweep
     if after_sweep is not None:
-        assembly = after_sweep(assembly, results)
+        with tm.stage("parts"):
+            assembly = after_sweep(assembly, results)
     try:
         tmp = folder.begin(target, force=force)
     except ParamError as exc:
@@ -130,8 +138,9 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                             source=Path(params_path).name, progress=progress,
-                            results=results, phases=phases, workshop=workshop)
-        folder.commit(tmp, target, [f["path"] for f in report["files"]] + ["report.json"])
+                            results=results, phases=phases, workshop=workshop, timings=tm)
+        with tm.stage("commit"):
+            folder.commit(tmp, target, [f["path"] for f in report["files"]] + ["report.json"])
     except ParamError as exc:
         folder.abort(tmp)
         raise exc.with_file(name) from None
@@ -210,57 +219,75 @@ Record = Callable[[str, str, str], None]
 
 
 def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Workshop, *,
-                    formats: tuple[str, ...], progress: Progress, record: Record) -> list[dict]:
+                    formats: tuple[str, ...], progress: Progress, record: Record, tm: Timings) -> list[dict]:
     """Print-ready STLs, nested sheets and the STEP assembly; returns the STEP's solids."""
     if "stl" in formats:
         progress("print-ready STL")
-        for part, rels in write_print_stls(workshop, tmp).items():
-            for rel in rels:
-                record(rel, "print", part)
+        with tm.stage("print"):
+            for part, rels in write_print_stls(workshop, tmp).items():
+                for rel in rels:
+                    record(rel, "print", part)
     if "dxf" in formats:
         progress("nested sheets")
-        write_sheets(assembly, workshop, tmp, kerf=params.output.kerf, tol=params.output.tolerance)
-        for s in workshop.sheets:
-            record(s.path, "sheet", "")
+        with tm.stage("sheets"):
+            write_sheets(assembly, workshop, tmp, kerf=params.output.kerf, tol=params.output.tolerance)
+            for s in workshop.sheets:
+                record(s.path, "sheet", "")
     if "step" not in formats:
         return []
     progress("STEP assembly")
-    rows = write_assembly_step(assembly, step_solids(assembly, workshop), tmp / "assembly.step")
-    record("assembly.step", "step", "")
+    with tm.stage("step"):
+        rows = write_assembly_step(assembly, step_solids(assembly, workshop), tmp / "assembly.step")
+        record("assembly.step", "step", "")
     return rows
 
 
 def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...],
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
-               workshop: Workshop) -> dict:
-    tol = params.output.tolerance
+               workshop: Workshop, timings: Timings) -> dict:
+    tol, tm = params.output.tolerance, timings
     files: list[dict[str, str]] = []
 
     def record(rel: str, kind: str, part: str) -> None:
         files.append({"path": rel, "kind": kind, "part": part, "sha256": sha256_file(tmp / rel)})
 
     if "stl" in formats:
-        (tmp / "stl").mkdir()
-        for i, part in enumerate(assembly.parts, start=1):
-            progress(f"STL {i}/{len(assembly.parts)} {part.name}")
-            rel = f"stl/{safe_name(part.name)}.stl"
-            write_stl(part, tmp / rel)
-            record(rel, "stl", part.name)
+        with tm.stage("stl"):
+            (tmp / "stl").mkdir()
+            for i, part in enumerate(assembly.parts, start=1):
+                progress(f"STL {i}/{len(assembly.parts)} {part.name}")
+                rel = f"stl/{safe_name(part.name)}.stl"
+                write_stl(part, tmp / rel)
+                record(rel, "stl", part.name)
     if "dxf" in formats:
-        (tmp / "dxf").mkdir()
-        for part in assembly.parts:
-            if not part.dxf or part.profile is None:
-                continue
-            progress(f"DXF {part.name}")
-            rel = f"dxf/{safe_name(part.name)}.dxf"
-            write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)   # kerf checked in run
-            record(rel, "dxf", part.name)
+        with tm.stage("dxf"):
+            (tmp / "dxf").mkdir()
+            for part in assembly.parts:
+                if not part.dxf or part.profile is None:
+                    continue
+                progress(f"DXF {part.name}")
+                rel = f"dxf/{safe_name(part.name)}.dxf"
+                write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)   # kerf checked in run
+                record(rel, "dxf", part.name)
     if "usd" in formats:
         progress("USD stage")
-        rel = f"{assembly.mechanism}.usda"
-        write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
-        record(rel, "usd", "")
-    step_rows = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress, record=record)
+        with tm.stage("usd"):
+            rel = f"{assembly.mechanism}.usda"
+            write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
+            record(rel, "usd", "")
+    step_rows = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress,
+                                record=record, tm=tm)
+    with tm.stage("report"):
+        return _write_report(assembly, params, tmp, formats=formats, source=source, progress=progress,
+                             results=results, phases=phases, workshop=workshop, files=files, record=record,
+                             step_rows=step_rows, tm=tm)
+
+
+def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...], source: str,
+                  progress: Progress, results: list[PairResult], phases: np.ndarray, workshop: Workshop,
+                  files: list[dict[str, str]], record: Record, step_rows: list[dict], tm: Timings) -> dict:
+    """The plots, bom.csv (generate), report.md and report.json; returns the report data."""
+    tol = params.output.tolerance
     images = []
     progress("plots")
     for name, title, draw in registry.get(assembly.mechanism).plots(assembly, params, tol):
@@ -283,8 +310,9 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     bom = bom_rows(assembly, workshop, files_of)
     data["manufacturing"] = manufacturing_section(workshop, params, files_of, bom=bom, step_solids=step_rows)
     if formats:                                   # generate; check writes the report alone
-        write_bom_csv(bom, tmp / "bom.csv")
-        record("bom.csv", "bom", "")
+        with tm.stage("bom"):
+            write_bom_csv(bom, tmp / "bom.csv")
+            record("bom.csv", "bom", "")
     write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
     data["files"] = files

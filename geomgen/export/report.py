@@ -110,8 +110,11 @@ def _interference_md(inter: dict[str, Any] | None) -> list[str]:
     out: list[str] = []
     verdict = "**collides**" if inter["collides"] else "clear"
     st = inter["stats"]
+    windowed = sum(1 for pr in inter["pairs"] if "window_deg" in pr)
+    scope = (f" ({windowed} of them over the window where both parts exist, as the table shows)"
+             if windowed else "")
     out += ["## Interference", "",
-            f"{len(inter['pairs'])} pairs checked over the whole cycle: {verdict}; smallest clearance "
+            f"{len(inter['pairs'])} pairs checked over the whole cycle{scope}: {verdict}; smallest clearance "
             f"{inter['min_clearance_mm']:.3f} mm (negative: penetration depth). The sweep sampled every "
             f"{inter['step_deg']:g} deg ({inter['phases']} phases), then advanced pair by pair as far as "
             f"the parts' computed speeds allow, {st['phases_evaluated']} checked phases in all "
@@ -120,8 +123,9 @@ def _interference_md(inter: dict[str, Any] | None) -> list[str]:
             f"{st['queries']['planar_distance'] + st['queries']['planar_overlap']} of them in 2D "
             f"against a plate).",
             "", st["guarantee"], "",
-            "| a | b | kind | min clearance (mm) | certified min (mm) | at phase (deg) | collides |",
-            "|---|---|---|---|---|---|---|"]
+            "| a | b | kind | checked over (deg) | min clearance (mm) | certified min (mm) | at phase (deg) "
+            "| collides |",
+            "|---|---|---|---|---|---|---|---|"]
     for pr in sorted(inter["pairs"], key=lambda q: q["min_clearance_mm"]):
         flag = "**yes**" if pr["collides"] else "no"
         if pr.get("contained"):
@@ -131,10 +135,20 @@ def _interference_md(inter: dict[str, Any] | None) -> list[str]:
             flag += f", phases {runs} deg, {pr['penetration_volume_mm3']:.1f} mm³"
         cert = pr.get("certified_min_clearance_mm")
         cert = f"{cert:.3f}" if cert is not None else ("by symmetry" if pr["kind"] == "joint" else "")
-        out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {pr['min_clearance_mm']:.3f} | {cert} | "
-                   f"{pr['phase_deg']:g} | {flag} |")
+        out.append(f"| {pr['a']} | {pr['b']} | {pr['kind']} | {_checked_over(pr)} | "
+                   f"{pr['min_clearance_mm']:.3f} | {cert} | {pr['phase_deg']:g} | {flag} |")
     out.append("")
     return out
+
+
+def _checked_over(pr: dict[str, Any]) -> str:
+    """Where a pair was checked: its window [start, end), its period, or the whole cycle."""
+    if "window_deg" in pr:
+        lo, hi = pr["window_deg"]
+        return f"{lo:g} at once" if hi <= lo else f"[{lo:g}, {hi:g})"
+    if "period_deg" in pr:
+        return f"cycle, measured over one period of {pr['period_deg']:.4g}"
+    return "cycle"
 
 
 def _workshop_md(mf: dict[str, Any] | None) -> list[str]:

@@ -23,6 +23,10 @@ def pair_entry(r: PairResult) -> dict:
          "collides": r.collides}
     if r.certified_min_mm is not None:
         d["certified_min_clearance_mm"] = r.certified_min_mm
+    if r.window_deg is not None:
+        d["window_deg"] = [float(r.window_deg[0]), float(r.window_deg[1])]
+    if r.period_deg:
+        d["period_deg"] = float(r.period_deg)
     if r.collides:
         d["contained"] = r.contained
         d["colliding_phases_deg"] = [list(c) for c in r.colliding_ranges_deg]

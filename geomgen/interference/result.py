@@ -27,6 +27,8 @@ class PairResult:
         phases_evaluated: distinct phases where a narrow-phase query ran.
         point: centre of the intersection at the worst phase (colliding pairs), mm.
         samples: the phases (deg) and clearances (mm, 0 where colliding) the sweep measured.
+        window_deg: [start, end) phases the pair was checked over, deg; None: the whole cycle.
+        period_deg: the relative motion's period (a gear mesh: one tooth), deg, or None.
     """
 
     a: str
@@ -43,6 +45,8 @@ class PairResult:
     phases_evaluated: int = 0
     point: tuple[float, float, float] | None = None
     samples: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
+    window_deg: tuple[float, float] | None = None
+    period_deg: float | None = None
 
     @property
     def distance_queries(self) -> int:

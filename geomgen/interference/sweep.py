@@ -27,7 +27,6 @@ volume from manifold3d at up to three of its colliding phases, and a depth estim
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass, field, replace
 from typing import Callable
@@ -35,7 +34,7 @@ from typing import Callable
 import fcl
 import numpy as np
 
-from geomgen.interference import narrow, planar
+from geomgen.interference import narrow, planar, symmetry
 from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
 from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
 from geomgen.interference.narrow import Body, Queries
@@ -213,34 +212,39 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
     bodies = _bodies(assembly, names)
     grid = _grid(assembly, names, phases, bodies)
-    results = []
-    done: dict[bytes, PairResult] = {}
-    for k, pair in enumerate(assembly.pairs, start=1):
-        key = _motion_key(pair, bodies, grid)
-        twin = done.get(key)
-        if twin is not None and not twin.collides:
-            # the same two meshes in the same relative motion: the same distance at every
-            # phase, so the same verdict and certificate (its queries were spent once)
-            results.append(replace(twin, a=pair.a, b=pair.b, queries=Queries(), phases_evaluated=0))
+    pairs = list(assembly.pairs)
+    plan = symmetry.plan_shares(pairs, {n: b.part for n, b in bodies.items()}, grid.poses, h=grid.h, k=grid.k,
+                                cycle=assembly.cycle_deg)
+    results: list[PairResult] = []
+    for k, pair in enumerate(pairs, start=1):
+        share = plan[k - 1]
+        if share is None:
+            results.append(replace(_sweep_pair(pair, bodies, grid), window_deg=pair.window_deg,
+                                   period_deg=pair.period_deg))
         else:
-            results.append(_sweep_pair(pair, bodies, grid))
-            done.setdefault(key, results[-1])
-        if k % 5 == 0 or k == len(assembly.pairs):
-            progress(f"interference {k}/{len(assembly.pairs)} pairs")
+            results.append(_shared(assembly, results[share[0]], pair, share[1], float(grid.fine[0])))
+        if k % 5 == 0 or k == len(pairs):
+            progress(f"interference {k}/{len(pairs)} pairs")
     return results
 
 
-def _motion_key(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> bytes:
-    """A fingerprint of what decides a pair's distance at every phase: its two meshes,
-    kind, period and window, and the pose of a in b's frame at every fine phase."""
-    pa, pb = grid.poses[pair.a], grid.poses[pair.b]
-    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
-    d = pa.translate - pb.translate
-    rel = np.column_stack([cb * d[:, 0] + sb * d[:, 1], cb * d[:, 1] - sb * d[:, 0], d[:, 2],
-                           ca * cb + sa * sb, sa * cb - ca * sb])      # offset; cos, sin of the turn
-    head = repr((id(bodies[pair.a].part.vertices), id(bodies[pair.b].part.vertices), pair.kind,
-                 pair.period_deg, pair.window_deg)).encode()
-    return hashlib.sha256(head + np.round(rel, 7).tobytes()).digest()
+def _shared(assembly: Assembly, r: PairResult, pair: PairSpec, shift: symmetry.Shift,
+            start: float) -> PairResult:
+    """Pair ``pair``'s verdict from ``r``, the verdict of a pair in the same relative motion
+    ``shift`` ahead: its phases moved back, its overlap's centre placed where it lies."""
+    point = None
+    if r.collides and r.point is not None:
+        # the overlap is fixed to the part the pair's motion is seen from
+        ref_then, ref_now = (r.a, pair.b) if shift.swapped else (r.b, pair.b)
+        p_then = assembly.motion(np.array([r.phase_deg]))[ref_then]
+        back = symmetry.wrap_phase(r.phase_deg - shift.deg, start, assembly.cycle_deg)
+        p_now = assembly.motion(np.array([back]))[ref_now]
+        m_then, m_now = p_then.matrices()[0], p_now.matrices()[0]
+        local = np.linalg.solve(m_then, np.r_[r.point, 1.0])
+        x, y, z = (m_now @ local)[:3]
+        point = (float(x), float(y), float(z))
+    return symmetry.shifted(r, a=pair.a, b=pair.b, shift=shift, start=start, cycle=assembly.cycle_deg,
+                            point=point)
 
 
 def _walk_range(pair: PairSpec, grid: _Grid) -> tuple[int, int]:
