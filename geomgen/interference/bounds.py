@@ -73,7 +73,9 @@ def slab_boxes(vertices: np.ndarray, faces: np.ndarray, max_slabs: int = 64) -> 
 
 def world_boxes(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """World AABBs (lo, hi), each (n, s, 3), of slab corners (s, 8, 3) under transforms (n, 4, 4)."""
-    w = np.einsum("nij,skj->nski", m[:, :3, :3], corners) + m[:, None, None, :3, 3]
+    s, k = corners.shape[:2]
+    w = (m[:, :3, :3] @ corners.reshape(s * k, 3).T)            # (n, 3, s * k), one batched product
+    w = w.transpose(0, 2, 1).reshape(len(m), s, k, 3) + m[:, None, None, :3, 3]
     return w.min(axis=2), w.max(axis=2)
 
 

@@ -27,6 +27,7 @@ class Queries:
         containment: point-in-mesh tests (FCL sees surfaces only).
         overlap: manifold3d intersections (penetration volume and depth).
         bound: cheap box lower bounds evaluated at single phases during a walk.
+        path: phase intervals bounded in 2D by following the near features (``paths``).
         narrow_seconds: wall time inside the FCL and shapely calls.
     """
 
@@ -37,9 +38,11 @@ class Queries:
     containment: int = 0
     overlap: int = 0
     bound: int = 0
+    path: int = 0
     narrow_seconds: float = 0.0
 
-    KINDS = ("distance", "collide", "planar_distance", "planar_overlap", "containment", "overlap", "bound")
+    KINDS = ("distance", "collide", "planar_distance", "planar_overlap", "containment", "overlap", "bound",
+             "path")
 
     def add(self, other: "Queries") -> None:
         """Add another tally into this one."""

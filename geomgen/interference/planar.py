@@ -37,8 +37,10 @@ def outline(solid: m3d.Manifold) -> shapely.Geometry:
     return out
 
 
-def _slices(part: Part, z0: float, z1: float) -> tuple[shapely.Geometry | None, shapely.Geometry | None]:
-    """Outlines of the part's slice with z0 <= z <= z1 (its frame) and of the rest."""
+def _slices(part: Part, z0: float, z1: float, band: float | None = None
+            ) -> tuple[shapely.Geometry | None, shapely.Geometry | None]:
+    """Outlines of the part's slice with z0 <= z <= z1 (its frame) and of the rest (of the
+    rest within ``band`` of that slab only, if given)."""
     solid = to_manifold(part)
     lo, hi = float(part.vertices[:, 2].min()), float(part.vertices[:, 2].max())
     if hi <= z0 or lo >= z1:
@@ -46,9 +48,11 @@ def _slices(part: Part, z0: float, z1: float) -> tuple[shapely.Geometry | None, 
     inside = solid.trim_by_plane((0.0, 0.0, 1.0), z0).trim_by_plane((0.0, 0.0, -1.0), -z1)
     rest = []
     if lo < z0:
-        rest.append(solid.trim_by_plane((0.0, 0.0, -1.0), -z0))
+        below = solid.trim_by_plane((0.0, 0.0, -1.0), -z0)
+        rest.append(below if band is None else below.trim_by_plane((0.0, 0.0, 1.0), z0 - band))
     if hi > z1:
-        rest.append(solid.trim_by_plane((0.0, 0.0, 1.0), z1))
+        above = solid.trim_by_plane((0.0, 0.0, 1.0), z1)
+        rest.append(above if band is None else above.trim_by_plane((0.0, 0.0, -1.0), -(z1 + band)))
     rest_outline = None
     if rest:
         rest_outline = shapely.union_all([outline(r) for r in rest if not r.is_empty()])
@@ -95,13 +99,18 @@ class PrismPair:
         return self.__dict__["_se"]
 
 
-def prism_pair(a: Part, b: Part, dz: float) -> PrismPair | None:
+def prism_pair(a: Part, b: Part, dz: float, band: float | None = None) -> PrismPair | None:
     """The 2D set-up for parts a and b at a fixed height offset dz = z_a - z_b (mm), with
-    whichever is a plate as the prism; None when neither is, or they do not share a height."""
+    whichever is a plate as the prism; None when neither is, or they do not share a height.
+
+    Args:
+        band: keep in ``rest`` only what lies within this height (mm) beyond the plate's
+            faces (the rest is at least that far from the plate); None: all of it.
+    """
     for part, prism, offset, swapped in ((a, b, dz, False), (b, a, -dz, True)):
         if not is_prism(prism):
             continue
-        inside, rest = _slices(part, -offset, prism.thickness - offset)
+        inside, rest = _slices(part, -offset, prism.thickness - offset, band)
         if inside is None or inside.is_empty:
             continue
         section = outline(to_manifold(prism))
@@ -136,6 +145,12 @@ def distance(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[float | Non
     return d, time.perf_counter() - t0
 
 
+def inside_distance(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> float:
+    """Distance (mm) between the other part's slice within the prism's height and the prism:
+    a real distance between the two parts' points, so never below the parts' distance."""
+    return float(shapely.distance(_placed(pp, pp.inside_edges, ma, mb), pp.section_edges))
+
+
 def holds(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> bool:
     """Whether the other part's slice lies wholly inside the prism's section (an overlap
     with no surfaces crossing inside the prism's height)."""
@@ -150,3 +165,14 @@ def overlaps(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[bool | None
         if shapely.intersects(_placed(pp, pp.rest, ma, mb), pp.section):
             return None, time.perf_counter() - t0
     return hit, time.perf_counter() - t0
+
+
+def projection_pair(a: Part, b: Part, dz: float) -> tuple[shapely.Geometry, shapely.Geometry] | None:
+    """The outlines (each in its own frame) of two parts seen along z, when their z ranges
+    overlap at the height offset dz = z_a - z_b (mm): their 2D distance is a lower bound on
+    the 3D one.  None when the ranges do not overlap."""
+    za = a.vertices[:, 2] + dz
+    zb = b.vertices[:, 2]
+    if za.max() <= zb.min() or zb.max() <= za.min():
+        return None
+    return outline(to_manifold(a)), outline(to_manifold(b))

@@ -34,10 +34,11 @@ from typing import Callable
 import fcl
 import numpy as np
 
-from geomgen.interference import narrow, planar, symmetry
+from geomgen.interference import narrow, planar, planar_walk, symmetry
 from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
 from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
 from geomgen.interference.narrow import Body, Queries
+from geomgen.interference.paths import Motion2D
 from geomgen.interference.result import PairResult
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
 from geomgen.parts.solid import Part
@@ -120,6 +121,33 @@ class _Grid:
     circles: dict[str, tuple[np.ndarray, float]]      # each part's bounding circle
     _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
     _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
+    _models: dict[tuple[int, int, float], planar_walk.Model | None] = field(default_factory=dict)
+
+    def model(self, a: Body, b: Body, dz: float, band: float) -> planar_walk.Model | None:
+        """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
+        plate (exact, unless part of the other lies beyond the plate's height: the part
+        within ``band`` of its faces then counts, seen along z), else both seen along z (a
+        lower bound); once per pair of meshes, offset and band."""
+        whole = self.prism_pair(a, b, dz)
+        if whole is not None and whole.rest is None:
+            band = 0.0                               # nothing beyond the plate: one model
+        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9), band)
+        if key not in self._models:
+            pp = whole if whole is None or whole.rest is None else planar.prism_pair(a.part, b.part, dz, band)
+            if pp is not None:
+                m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
+                                      exact=pp.rest is None)
+            else:
+                outlines = planar.projection_pair(a.part, b.part, dz)
+                m = None if outlines is None else planar_walk.model([outlines[0]], outlines[1],
+                                                                    moving_is_a=True, exact=False)
+            self._models[key] = m
+        return self._models[key]
+
+    def motion2d(self, moving: str, fixed: str) -> Motion2D:
+        """Part ``moving``'s placement in part ``fixed``'s frame at every fine phase."""
+        r = symmetry.relative_motion(self.poses[moving], self.poses[fixed])
+        return Motion2D(r[:, 3], r[:, 4], r[:, 0], r[:, 1])
 
     def prism_pair(self, a: Body, b: Body, dz: float):
         """The 2D set-up of two parts at height offset dz (``planar.prism_pair``), once per
@@ -325,6 +353,45 @@ class _Pair:
                                                   mask=mask)[0])
         return self._bounds[key]
 
+    def dense_setup(self, w0: int, w1: int, within: float) -> None:
+        """Prepare ``dense_bound`` over fine nodes w0..w1: the slab pairs nearer in z than
+        ``within`` (mm) count, merged into one slab per part where they are many; the rest
+        are never nearer than their z gap."""
+        dz = self.grid.poses[self.pair.a].translate[0, 2] - self.grid.poses[self.pair.b].translate[0, 2]
+        za, zb = self.a.rings[:, 2:4] + dz, self.b.rings[:, 2:4]
+        gap = np.maximum(0.0, np.maximum(za[:, None, 0] - zb[None, :, 1], zb[None, :, 0] - za[:, None, 1]))
+        keep = gap < within
+        self._dense_floor = float(gap[~keep].min()) if (~keep).any() else math.inf
+        ia, ib = np.flatnonzero(keep.any(axis=1)), np.flatnonzero(keep.any(axis=0))
+        ca, ra = self.a.corners[ia], self.a.rings[ia]
+        cb, rb = self.b.corners[ib], self.b.rings[ib]
+        if len(ia) * len(ib) > DENSE_SLAB_PAIRS:
+            (ca, ra), (cb, rb) = _merged_slabs(ca, ra), _merged_slabs(cb, rb)
+        self._dense_slabs = (ca, ra, cb, rb) if len(ia) and len(ib) else None
+        self._dense_range = (w0, w1)
+        self._dense: np.ndarray | None = None
+
+    def dense_bound(self, i: int, j: int) -> np.ndarray:
+        """(j - i + 1,) box lower bounds on the distance at every fine node i..j (within the
+        range of ``dense_setup``), mm; computed for the whole range at the first call."""
+        if self._dense is None:
+            w0, w1 = self._dense_range
+            out = np.full(w1 - w0 + 1, self._dense_floor)
+            if self._dense_slabs is not None:
+                ca, ra, cb, rb = self._dense_slabs
+                pa, pb = self.grid.poses[self.pair.a], self.grid.poses[self.pair.b]
+                chunk = max(1, 2_000_000 // max(1, len(ra) * len(rb)))
+                for s0 in range(w0, w1 + 1, chunk):
+                    s1 = min(s0 + chunk, w1 + 1)
+                    ma = pose_matrices(pa.translate[s0:s1], pa.rotate_z[s0:s1])
+                    mb = pose_matrices(pb.translate[s0:s1], pb.rotate_z[s0:s1])
+                    lb = lower_bound(world_boxes(ca, ma), world_boxes(cb, mb), ra, rb, ma, mb)
+                    out[s0 - w0:s1 - w0] = np.minimum(lb, self._dense_floor)
+            self.q.bound += w1 - w0 + 1
+            self._dense = out
+        w0 = self._dense_range[0]
+        return self._dense[i - w0:j - w0 + 1]
+
     def _holds(self, i: int) -> bool:
         """Whether one part's box holds the other's at fine node i (containment possible)."""
         _, _, ba, bb = self._node(i)
@@ -420,8 +487,9 @@ class _Pair:
 def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:
     pc = _Pair(pair, bodies, grid)
     result = _verdict(pair, pc, grid)
-    nodes = sorted(pc.exact)
-    result.samples = (grid.fine[nodes], np.array([pc.exact[i] for i in nodes]))
+    if result.samples is None:
+        nodes = sorted(pc.exact)
+        result.samples = (grid.fine[nodes], np.array([pc.exact[i] for i in nodes]))
     return result
 
 
@@ -446,6 +514,9 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
         if d - pc.z_floor <= refine_tolerance(d):
             return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
                               certified_min_mm=pc.z_floor, queries=pc.q, phases_evaluated=pc.evaluated())
+    flat = _planar(pair, pc, grid, w0, w1)
+    if flat is not None:
+        return flat
     ranges, nodes, S = _walk(pc, w0, w1)
     if pc.hits:
         return _colliding_result(pc, ranges)
@@ -455,6 +526,63 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
     best = min(pc.exact, key=lambda i: (pc.exact[i], i))
     return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                       certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
+
+
+BAND_STEP_MM = 0.5
+"""The band beyond a plate's faces is rounded up to a multiple of this (mm), to share models."""
+DENSE_SLAB_PAIRS = 16
+"""Slab pairs (of the two parts) up to which the walk tries the box bound at every fine phase."""
+
+
+def _merged_slabs(corners: np.ndarray, rings: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One slab holding all of a part's slabs: the corners (1, 8, 3) of their box, and the
+    ring (1, 4) holding their rings."""
+    box = np.array([[corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)]])
+    ring = np.array([[rings[:, 0].min(), rings[:, 1].max(), rings[:, 2].min(), rings[:, 3].max()]])
+    return slab_corners(box), ring
+
+
+def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairResult | None:
+    """The verdict of the 2D branch and bound (``planar_walk``), or None where it does not
+    apply: parts moving in z, no 2D model, outlines that overlap or may meet (the general
+    walk finds the collisions), or a 2D bound too far below the parts' 3D distance."""
+    if pc.moving_z:
+        return None
+    dz = float(grid.poses[pair.a].translate[0, 2] - grid.poses[pair.b].translate[0, 2])
+    # what lies beyond a plate's faces by more than a distance between the two parts'
+    # points at some phase is never the nearer at the smallest distance: only the band
+    # up to it counts
+    band = 0.0
+    pp = grid.prism_pair(pc.a, pc.b, dz)
+    if pp is not None:
+        first = planar.inside_distance(pp, *pc.mats(w0))
+        if first <= 0.0:
+            return None
+        band = float(math.ceil(first / BAND_STEP_MM) * BAND_STEP_MM)
+    mdl = grid.model(pc.a, pc.b, dz, band)
+    if mdl is None:
+        return None
+    pc.dense_setup(w0, w1, band if pp is not None else math.inf)
+    moving, fixed = (pair.a, pair.b) if mdl.moving_is_a else (pair.b, pair.a)
+    mo = grid.motion2d(moving, fixed)
+    segments = grid.motion_bound(pair.a, pair.b)[w0:w1]
+    k = grid.k
+    box = {c * k: float(pc.coarse_bound[c]) for c in range(len(grid.phases)) if w0 <= c * k <= w1}
+    found = planar_walk.walk(mdl, mo, w0, w1, k=k, segments=segments, box=box, dense=pc.dense_bound)
+    pc.q.path += found.intervals if found is not None else 0
+    if found is None:
+        return None
+    d = found.best
+    if not mdl.exact:
+        d = pc.distance(found.node, containment=False)     # the parts' own distance there
+        if d == 0.0 or d - found.certified > planar_walk.tolerance(d):
+            return None
+    nodes = sorted(dict(found.samples).items())
+    result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[found.node]), False,
+                        certified_min_mm=min(found.certified, d), queries=pc.q,
+                        phases_evaluated=pc.evaluated() + found.phases)
+    result.samples = (grid.fine[[n for n, _ in nodes]], np.array([v for _, v in nodes]))
+    return result
 
 
 Node = tuple[int, float, float]

@@ -1,0 +1,290 @@
+"""The certified sweep of a pair whose distance is a 2D one: branch and bound on intervals.
+
+Every part turns about z and keeps its height, so for a pair that overlaps in z the
+distance is a 2D distance between outlines (``planar``): exact against a plate, and a
+lower bound between two parts seen along z.  The phase range is cut at the sampling
+phases; each interval gets the bound of ``paths.interval_bound``, which follows the near
+vertex-edge pairs along their paths, and is halved until its bound lies within the
+certified tolerance of the smallest distance found (``certified_goal``).  Intervals whose
+cheap box bound already lies above that are never evaluated.
+
+A pair whose outlines overlap at the first phase, or whose bound falls to zero anywhere,
+is left to the general walk (``sweep._walk``), which finds and locates collisions.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+import shapely
+from shapely import affinity
+
+from geomgen.interference.paths import Features, Motion2D, features, interval_bound
+
+ABS_TOL_MM = 0.01
+"""Absolute part of the certified tolerance, mm."""
+REL_TOL = 0.02
+"""Relative part of the certified tolerance."""
+AIM = 0.9
+"""The walk aims at this share of the tolerance, so that rounding never crosses it."""
+SAMPLE_MM = 0.15
+"""The paths are sampled so that no point moves further than this between samples (mm)."""
+MAX_STRIDE = 25
+"""Fine phases between path samples at most."""
+SEEDS = 3
+"""Sampling phases measured first, where the box bound is least."""
+MAX_INTERVALS = 4000
+"""Intervals a pair may follow before it is left to the general walk."""
+REFINE_BUDGET = 8
+"""Intervals a pair may follow after its certificate, to measure its smallest distance."""
+
+
+def tolerance(clearance: float) -> float:
+    """The certified tolerance (mm) of a clear pair: max(0.01 mm, 2 % of its clearance)."""
+    return max(ABS_TOL_MM, REL_TOL * clearance) if math.isfinite(clearance) else 0.0
+
+
+def certified_goal(clearance: float) -> float:
+    """The bound (mm) every interval is brought up to, given the smallest clearance found."""
+    if not math.isfinite(clearance):
+        return -math.inf
+    return clearance - AIM * tolerance(clearance)
+
+
+def refine_goal(clearance: float) -> float:
+    """Where the search for the smallest clearance stops (mm): no interval's bound lies
+    more than ``ABS_TOL_MM`` below it (``REFINE_BUDGET`` intervals at most)."""
+    if not math.isfinite(clearance):
+        return -math.inf
+    return clearance - AIM * ABS_TOL_MM
+
+
+@dataclass
+class Model:
+    """Two outlines, one moving in the other's frame, and whether their 2D distance is the
+    parts' 3D distance (``exact``) or only a lower bound on it.
+
+    Attributes:
+        moving, fixed: features (``paths.features``), each in its own part's frame.
+        moving_geom, fixed_geom: the same outlines as shapely geometry.
+        moving_is_a: the moving outline belongs to the pair's first part.
+    """
+
+    moving: Features
+    fixed: Features
+    moving_geom: shapely.Geometry
+    fixed_geom: shapely.Geometry
+    moving_is_a: bool
+    exact: bool
+
+
+def model(moving_geoms: list[shapely.Geometry], fixed_geom: shapely.Geometry, *, moving_is_a: bool,
+          exact: bool) -> Model | None:
+    """The 2D model of a pair, or None when an outline is empty."""
+    geoms = [g for g in moving_geoms if g is not None and not g.is_empty]
+    if not geoms or fixed_geom is None or fixed_geom.is_empty:
+        return None
+    whole = shapely.union_all(geoms)
+    return Model(features(geoms), features([fixed_geom]), whole, fixed_geom, moving_is_a, exact)
+
+
+def motion(c: np.ndarray, s: np.ndarray, tx: np.ndarray, ty: np.ndarray) -> Motion2D:
+    """``Motion2D`` from the cosine, sine and offset of the moving part in the fixed one's frame."""
+    return Motion2D(np.asarray(c, float), np.asarray(s, float), np.asarray(tx, float), np.asarray(ty, float))
+
+
+def distance_at(m: Model, mo: Motion2D, i: int) -> tuple[float, bool]:
+    """(2D distance between the outlines' boundaries at fine phase i, whether they overlap)."""
+    placed = affinity.affine_transform(m.moving_geom, [mo.c[i], -mo.s[i], mo.s[i], mo.c[i], mo.tx[i], mo.ty[i]])
+    if shapely.intersects(placed, m.fixed_geom):
+        return 0.0, True
+    return float(shapely.distance(placed, m.fixed_geom)), False
+
+
+@dataclass
+class Found:
+    """What the planar walk found over its range.
+
+    Attributes:
+        certified: lower bound on the 2D distance at every phase of the range, mm.
+        best: the smallest 2D distance measured, mm, at fine phase ``node``.
+        samples: (fine phase index, distance) pairs measured on the way, for the plots.
+        intervals: intervals evaluated.  phases: fine phases evaluated.
+    """
+
+    certified: float
+    best: float
+    node: int
+    samples: list[tuple[int, float]]
+    intervals: int
+    phases: int
+
+
+def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, segments: np.ndarray,
+         box: dict[int, float], dense: Callable[[int, int], np.ndarray] | None) -> Found | None:
+    """Branch and bound over fine phases w0..w1.
+
+    First every interval is brought up to ``certified_goal`` of the smallest distance
+    found; then the intervals with the weakest bounds are followed until none lies below
+    ``refine_goal`` (at most ``REFINE_BUDGET`` of them), so that the smallest distance is
+    measured too.
+
+    Args:
+        m, mo: the pair's 2D model and the moving outline's placement at every fine phase.
+        w0, w1: the first and last fine phase of the range.
+        k: fine phases per sampling step: the first cuts.
+        segments: (w1 - w0,) bound per fine segment on how far a point moves against the other.
+        box: cheap lower bounds on the distance at some fine phases (the sampling ones).
+        dense: dense(i, j) gives the cheap bound at every fine phase i..j (j - i + 1,),
+            tried on a first interval before its near features are followed; None: never.
+
+    Returns:
+        What was found, or None when the outlines overlap or may meet in the range.
+    """
+    state = _State(m, mo, w0, w1, k=k, segments=segments, box=box, dense=dense)
+    if not state.seed():
+        return None
+    if not state.search(certified_goal, limit=MAX_INTERVALS):
+        return None
+    if not state.search(refine_goal, limit=state.intervals + REFINE_BUDGET, give_up=True):
+        return None
+    return state.found()
+
+
+class _State:
+    """The intervals of one pair's planar walk, in a heap by their lower bound.
+
+    Each entry is (bound, first, last, stage): stage 0 has the cheap bound from the
+    sampling phases, stage 1 the dense box bound too (or needs none), stage 2 the near
+    features' bound over that very interval (splitting it is the only way on).
+    """
+
+    def __init__(self, m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, segments: np.ndarray,
+                 box: dict[int, float], dense: Callable[[int, int], np.ndarray] | None) -> None:
+        self.m, self.mo, self.w0, self.w1, self.k = m, mo, w0, w1, k
+        self.segments, self.box, self.dense = segments, box, dense
+        self.S = np.concatenate([[0.0], np.cumsum(segments)])
+        self.best, self.node = math.inf, w0
+        self.samples: list[tuple[int, float]] = []
+        self.heap: list[tuple[float, int, int, int]] = []
+        self.final: list[float] = []         # bounds of single fine steps, followed
+        self.intervals = self.phases = 0
+
+    def measure(self, i: int) -> bool:
+        """Measure the 2D distance at fine phase i; False where the outlines overlap."""
+        d, hit = distance_at(self.m, self.mo, i)
+        if hit:
+            return False
+        self.samples.append((i, d))
+        if d < self.best:
+            self.best, self.node = d, i
+        self.phases += 1
+        return True
+
+    def moved(self, i: int, j: int) -> float:
+        return float(self.S[j - self.w0] - self.S[i - self.w0])
+
+    def seed(self) -> bool:
+        """The first measurements and the first intervals (between sampling phases)."""
+        w0, w1, k = self.w0, self.w1, self.k
+        if not self.measure(w0):
+            return False
+        # a few sampling phases where the box bound is least: a realistic goal from the start
+        for _, c in sorted((v, c) for c, v in self.box.items())[:SEEDS]:
+            if c != w0 and not self.measure(c):
+                return False
+        cuts = sorted({w0, w1, *range(w0 - w0 % k + k, w1, k)})
+        for i, j in zip(cuts[:-1], cuts[1:]):
+            heapq.heappush(self.heap, (self._cheap(i, j), i, j, 0))
+        return True
+
+    def _cheap(self, i: int, j: int) -> float:
+        bi, bj = self.box.get(i), self.box.get(j)
+        if bi is None or bj is None:
+            return -math.inf
+        moved = self.moved(i, j)
+        return (bi + bj - moved) / 2.0 if abs(bi - bj) <= moved else min(bi, bj)
+
+    def search(self, goal_of: Callable[[float], float], *, limit: int, give_up: bool = False) -> bool:
+        """Raise the weakest intervals until every bound reaches goal_of(best).
+
+        Returns False when the parts may meet, or when ``limit`` intervals are spent
+        unless ``give_up`` (then the search just stops there).
+        """
+        while self.heap:
+            lb, i, j, stage = self.heap[0]
+            goal = goal_of(self.best)
+            if lb >= goal:
+                return True
+            if self.intervals >= limit:
+                return give_up
+            if goal <= 0.0:
+                return False
+            heapq.heappop(self.heap)
+            if stage == 0:                        # the box bound at every fine phase first
+                if self.dense is not None and j > i:
+                    lb = max(lb, _chain(self.dense(i, j), self.segments[i - self.w0:j - self.w0]))
+                heapq.heappush(self.heap, (lb, i, j, 1))
+                continue
+            if stage == 2:
+                if j - i <= 1:                    # one fine step: its bound is final
+                    if lb <= 0.0:
+                        return False
+                    self.final.append(lb)
+                    continue
+                mid = (i + j) // 2
+                heapq.heappush(self.heap, (lb, i, mid, 1))
+                heapq.heappush(self.heap, (lb, mid, j, 1))
+                continue
+            bound = self.follow(i, j, goal)
+            if bound is None:                     # too much at once: halve it first
+                if j - i <= 1:
+                    return False
+                mid = (i + j) // 2
+                heapq.heappush(self.heap, (lb, i, mid, 1))
+                heapq.heappush(self.heap, (lb, mid, j, 1))
+                continue
+            if bound <= 0.0:
+                return False                      # they may meet: the general walk decides
+            heapq.heappush(self.heap, (max(lb, bound), i, j, 2))
+        return True
+
+    def follow(self, i: int, j: int, goal: float) -> float | None:
+        """The near features' bound over fine phases i..j (``paths.interval_bound``)."""
+        self.intervals += 1
+        moved = self.moved(i, j)
+        fastest = float(self.segments[i - self.w0:j - self.w0].max()) if j > i else 0.0
+        stride = int(min(MAX_STRIDE, max(1, SAMPLE_MM // max(fastest, 1e-9))))
+        # a little beyond the goal, so that the pairs left out end up clear of it
+        ib = interval_bound(self.m.moving, self.m.fixed, self.mo, i, j, radius=max(goal, 0.0) + moved + 1e-6,
+                            moved=moved, stride=stride)
+        if ib is None:
+            return None
+        self.phases += len(ib.nodes)
+        ok = ib.f <= ib.reliable
+        if ok.any():
+            t = int(np.argmin(np.where(ok, ib.f, math.inf)))
+            step = max(1, len(ib.nodes) // 8)
+            self.samples += [(int(ib.nodes[q]), float(ib.f[q])) for q in range(0, len(ib.nodes), step) if ok[q]]
+            if ib.f[t] < self.best:
+                self.best, self.node = float(ib.f[t]), int(ib.nodes[t])
+                self.samples.append((self.node, self.best))
+        return ib.bound
+
+    def found(self) -> Found:
+        certified = min([h[0] for h in self.heap] + self.final + [self.best])
+        return Found(float(certified), self.best, self.node, self.samples, self.intervals, self.phases)
+
+
+def _chain(b: np.ndarray, segments: np.ndarray) -> float:
+    """Lower bound (mm) over an interval from lower bounds b (m,) at its fine phases and
+    the motion bound of each fine segment (m - 1,)."""
+    if len(b) < 2:
+        return float(b.min()) if len(b) else -math.inf
+    ba, bb = b[:-1], b[1:]
+    low = np.where(np.abs(ba - bb) <= segments, (ba + bb - segments) / 2.0, np.minimum(ba, bb))
+    return float(low.min())
