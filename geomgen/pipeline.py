@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -75,7 +76,7 @@ class Result:
 
 def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, ...] = FORMATS,
         report_only: bool = False, step_deg: float | None = None, force: bool = False,
-        progress: Progress = _quiet, timings: Timings | None = None) -> Result:
+        progress: Progress = _quiet, timings: Timings | None = None, workers: int | None = None) -> Result:
     """Generate every output of a parameter file into ``out_dir``.
 
     Args:
@@ -87,6 +88,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         force: write into a non-empty folder geomgen did not write, beside its files.
         progress: called with a stage name as the run goes.
         timings: where to add each stage's wall time (``geomgen.timings``), if given.
+        workers: processes for the sweep; default one per core this process may use.
 
     Raises:
         ParamError: invalid input; nothing is written.
@@ -124,7 +126,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     with tm.stage("sweep"):
-        results = sweep(assembly, phases, progress=progress)
+        results = sweep(assembly, phases, progress=progress, workers=sweep_workers() if workers is None else workers)
     after_sweep = registry.get(assembly.mechanism).after_sweep
     if after_sweep is not None:
         with tm.stage("parts"):
@@ -151,6 +153,14 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         folder.abort(tmp)
         raise
     return Result(target, report)
+
+
+def sweep_workers() -> int:
+    """Processes the sweep runs on by default: one per core this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:                      # not on Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def _check_parent(target: Path) -> None:

@@ -30,7 +30,7 @@ from geomgen.interference.motion_bound import ARC_MARGIN
 PIECE_MM = 2.0
 """Edges are indexed in pieces no longer than this (the distance to an edge is the least
 distance to its pieces)."""
-MAX_WORK = 4_000_000
+MAX_WORK = 400_000
 """Largest near pairs x fine phases an interval may evaluate; beyond, the caller splits it."""
 
 
@@ -137,9 +137,12 @@ class IntervalBound:
         f: least distance of the near vertex-edge pairs at each of them (a real distance:
             the outlines are no farther apart), inf where none is near.
         reliable: f is the outlines' distance wherever f < ``reliable`` (mm).
+        near: the near pairs' own bound (the pairs left out not counted): where the
+            smallest distance of the interval probably lies.
     """
 
     bound: float
+    near: float
     nodes: np.ndarray
     f: np.ndarray
     reliable: float
@@ -209,7 +212,7 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
             seg = np.minimum(seg, low.min(axis=0))
     far = radius - moved
     path = float(f[0]) if n == 1 else float(seg.min())
-    return IntervalBound(min(path, far), nodes, f, far)
+    return IntervalBound(min(path, far), path, nodes, f, far)
 
 
 def _deviation(x: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -35,6 +35,10 @@ SAMPLE_MM = 0.15
 """The paths are sampled so that no point moves further than this between samples (mm)."""
 MAX_STRIDE = 25
 """Fine phases between path samples at most."""
+LOWS = 6
+"""Dips of the 2D distance where a pair whose 2D distance is only a bound is measured in 3D."""
+CUT_DEG = 1.0
+"""The first intervals are at most this long, deg."""
 SEEDS = 3
 """Sampling phases measured first, where the box bound is least."""
 MAX_INTERVALS = 4000
@@ -114,6 +118,7 @@ class Found:
         best: the smallest 2D distance measured, mm, at fine phase ``node``.
         samples: (fine phase index, distance) pairs measured on the way, for the plots.
         intervals: intervals evaluated.  phases: fine phases evaluated.
+        lows: the fine phases of the deepest dips of the 2D distance, deepest first.
     """
 
     certified: float
@@ -122,21 +127,23 @@ class Found:
     samples: list[tuple[int, float]]
     intervals: int
     phases: int
+    lows: list[int]
 
 
-def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, segments: np.ndarray,
+def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, h: float, segments: np.ndarray,
          box: dict[int, float], dense: Callable[[int, int], np.ndarray] | None) -> Found | None:
     """Branch and bound over fine phases w0..w1.
 
     First every interval is brought up to ``certified_goal`` of the smallest distance
-    found; then the intervals with the weakest bounds are followed until none lies below
-    ``refine_goal`` (at most ``REFINE_BUDGET`` of them), so that the smallest distance is
-    measured too.
+    found; then the intervals whose near pairs may come closest are followed at every
+    fine phase, until none may come closer than ``refine_goal`` (at most
+    ``REFINE_BUDGET`` of them), so that the smallest distance is measured too.
 
     Args:
         m, mo: the pair's 2D model and the moving outline's placement at every fine phase.
         w0, w1: the first and last fine phase of the range.
-        k: fine phases per sampling step: the first cuts.
+        k: fine phases per sampling step: the first cuts (and every ``CUT_DEG``).
+        h: the fine step, deg.
         segments: (w1 - w0,) bound per fine segment on how far a point moves against the other.
         box: cheap lower bounds on the distance at some fine phases (the sampling ones).
         dense: dense(i, j) gives the cheap bound at every fine phase i..j (j - i + 1,),
@@ -145,13 +152,12 @@ def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, segments: np.ndarr
     Returns:
         What was found, or None when the outlines overlap or may meet in the range.
     """
-    state = _State(m, mo, w0, w1, k=k, segments=segments, box=box, dense=dense)
+    state = _State(m, mo, w0, w1, k=k, h=h, segments=segments, box=box, dense=dense)
     if not state.seed():
         return None
     if not state.search(certified_goal, limit=MAX_INTERVALS):
         return None
-    if not state.search(refine_goal, limit=state.intervals + REFINE_BUDGET, give_up=True):
-        return None
+    state.refine()
     return state.found()
 
 
@@ -163,15 +169,17 @@ class _State:
     features' bound over that very interval (splitting it is the only way on).
     """
 
-    def __init__(self, m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, segments: np.ndarray,
+    def __init__(self, m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, h: float, segments: np.ndarray,
                  box: dict[int, float], dense: Callable[[int, int], np.ndarray] | None) -> None:
-        self.m, self.mo, self.w0, self.w1, self.k = m, mo, w0, w1, k
+        self.m, self.mo, self.w0, self.w1, self.k, self.mo_h = m, mo, w0, w1, k, h
         self.segments, self.box, self.dense = segments, box, dense
         self.S = np.concatenate([[0.0], np.cumsum(segments)])
         self.best, self.node = math.inf, w0
         self.samples: list[tuple[int, float]] = []
         self.heap: list[tuple[float, int, int, int]] = []
         self.final: list[float] = []         # bounds of single fine steps, followed
+        self.near: dict[tuple[int, int], float] = {}     # the near pairs' own bound, by interval
+        self.lowest: dict[tuple[int, int], tuple[float, int]] = {}   # least f and where, by interval
         self.intervals = self.phases = 0
 
     def measure(self, i: int) -> bool:
@@ -197,7 +205,11 @@ class _State:
         for _, c in sorted((v, c) for c, v in self.box.items())[:SEEDS]:
             if c != w0 and not self.measure(c):
                 return False
-        cuts = sorted({w0, w1, *range(w0 - w0 % k + k, w1, k)})
+        # cut at the sampling phases, and at least every CUT_DEG (the walk's result does not
+        # depend on a coarse sampling step)
+        h = float(self.mo_h)
+        every = max(1, min(k, int(round(CUT_DEG / h))))
+        cuts = sorted({w0, w1, *range(w0 - w0 % k + k, w1, k), *range(w0 - w0 % every + every, w1, every)})
         for i, j in zip(cuts[:-1], cuts[1:]):
             heapq.heappush(self.heap, (self._cheap(i, j), i, j, 0))
         return True
@@ -227,7 +239,7 @@ class _State:
             heapq.heappop(self.heap)
             if stage == 0:                        # the box bound at every fine phase first
                 if self.dense is not None and j > i:
-                    lb = max(lb, _chain(self.dense(i, j), self.segments[i - self.w0:j - self.w0]))
+                    lb = max(lb, chain(self.dense(i, j), self.segments[i - self.w0:j - self.w0]))
                 heapq.heappush(self.heap, (lb, i, j, 1))
                 continue
             if stage == 2:
@@ -253,36 +265,61 @@ class _State:
             heapq.heappush(self.heap, (max(lb, bound), i, j, 2))
         return True
 
-    def follow(self, i: int, j: int, goal: float) -> float | None:
-        """The near features' bound over fine phases i..j (``paths.interval_bound``)."""
+    def refine(self) -> None:
+        """Follow, at every fine phase, the intervals whose near pairs may come closer than
+        ``refine_goal`` of the smallest distance, nearest first (``REFINE_BUDGET`` at most)."""
+        estimate = {(i, j): lb for lb, i, j, stage in self.heap if stage < 2}   # closed by the box bound
+        estimate.update(self.near)
+        order = sorted((v, i, j) for (i, j), v in estimate.items())
+        for v, i, j in order[:REFINE_BUDGET]:
+            if v >= refine_goal(self.best):
+                break
+            self.follow(i, j, certified_goal(self.best), stride=1)
+
+    def follow(self, i: int, j: int, goal: float, stride: int | None = None) -> float | None:
+        """The near features' bound over fine phases i..j (``paths.interval_bound``),
+        sampled every ``stride`` fine phases (default: as ``SAMPLE_MM`` allows)."""
         self.intervals += 1
         moved = self.moved(i, j)
         fastest = float(self.segments[i - self.w0:j - self.w0].max()) if j > i else 0.0
-        stride = int(min(MAX_STRIDE, max(1, SAMPLE_MM // max(fastest, 1e-9))))
+        if stride is None:
+            stride = int(min(MAX_STRIDE, max(1, SAMPLE_MM // max(fastest, 1e-9))))
         # a little beyond the goal, so that the pairs left out end up clear of it
         ib = interval_bound(self.m.moving, self.m.fixed, self.mo, i, j, radius=max(goal, 0.0) + moved + 1e-6,
                             moved=moved, stride=stride)
         if ib is None:
             return None
+        self.near[(i, j)] = ib.near
         self.phases += len(ib.nodes)
-        ok = ib.f <= ib.reliable
-        if ok.any():
-            t = int(np.argmin(np.where(ok, ib.f, math.inf)))
-            step = max(1, len(ib.nodes) // 8)
-            self.samples += [(int(ib.nodes[q]), float(ib.f[q])) for q in range(0, len(ib.nodes), step) if ok[q]]
+        # every f is the distance of a real vertex-edge pair, so the outlines are no farther
+        # apart there: the smallest is where to look (re-measured exactly in ``found``)
+        t = int(np.argmin(ib.f))
+        if math.isfinite(ib.f[t]):
+            self.lowest[(i, j)] = (float(ib.f[t]), int(ib.nodes[t]))
             if ib.f[t] < self.best:
                 self.best, self.node = float(ib.f[t]), int(ib.nodes[t])
-                self.samples.append((self.node, self.best))
+        ok = ib.f <= ib.reliable
+        step = max(1, len(ib.nodes) // 8)
+        self.samples += [(int(ib.nodes[q]), float(ib.f[q])) for q in range(0, len(ib.nodes), step) if ok[q]]
         return ib.bound
 
     def found(self) -> Found:
+        exact, _ = distance_at(self.m, self.mo, self.node)       # f was a bound from above there
+        if exact < self.best:
+            self.best = exact
+        self.samples.append((self.node, self.best))
         certified = min([h[0] for h in self.heap] + self.final + [self.best])
-        return Found(float(certified), self.best, self.node, self.samples, self.intervals, self.phases)
+        # where the distance dips lowest, interval by interval: where to measure in 3D when
+        # the 2D distance is only a bound
+        dips = sorted(set(self.lowest.values()))
+        lows = [n for _, n in dips[:LOWS]]
+        return Found(float(certified), self.best, self.node, self.samples, self.intervals, self.phases, lows)
 
 
-def _chain(b: np.ndarray, segments: np.ndarray) -> float:
+def chain(b: np.ndarray, segments: np.ndarray) -> float:
     """Lower bound (mm) over an interval from lower bounds b (m,) at its fine phases and
-    the motion bound of each fine segment (m - 1,)."""
+    the motion bound of each fine segment (m - 1,): between two phases the distance falls
+    no faster than the motion bound allows from either end."""
     if len(b) < 2:
         return float(b.min()) if len(b) else -math.inf
     ba, bb = b[:-1], b[1:]

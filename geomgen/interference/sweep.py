@@ -28,6 +28,7 @@ volume from manifold3d at up to three of its colliding phases, and a depth estim
 from __future__ import annotations
 
 import math
+import multiprocessing
 from dataclasses import dataclass, field, replace
 from typing import Callable
 
@@ -59,6 +60,8 @@ REFINE_STALE = 6
 nothing lower."""
 COVER = 8
 """After the walk, every COVER-th sampling phase is measured unless its box bound rules it out."""
+TIGHTEN_BUDGET = 400
+"""Distance queries a pair may spend raising its certificate to the tolerance."""
 SCAN_BUDGET = 48
 """Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
@@ -221,7 +224,7 @@ def _frames(poses: dict[str, Poses], n: int) -> list[Poses]:
 
 
 def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
-          progress: Progress = lambda s: None) -> list[PairResult]:
+          progress: Progress = lambda s: None, workers: int = 1) -> list[PairResult]:
     """Check every pair of ``assembly`` over its whole cycle.
 
     Args:
@@ -229,6 +232,8 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
         phases_deg: (n,) evenly spaced phases, deg: the coarse samples; the certified
             walk covers from the first to one step past the last.
         progress: called with a short status as pairs finish.
+        workers: processes to sweep the pairs on (forked, so they share the parts and
+            poses); 1 sweeps in this process.  The result does not depend on it.
 
     Returns:
         One result per pair, in the assembly's pair order.
@@ -243,17 +248,52 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     pairs = list(assembly.pairs)
     plan = symmetry.plan_shares(pairs, {n: b.part for n, b in bodies.items()}, grid.poses, h=grid.h, k=grid.k,
                                 cycle=assembly.cycle_deg)
+    own = [i for i, share in enumerate(plan) if share is None]
+    swept = dict(zip(own, _sweep_pairs([pairs[i] for i in own], bodies, grid, workers=workers,
+                                       progress=progress, total=len(pairs))))
     results: list[PairResult] = []
-    for k, pair in enumerate(pairs, start=1):
-        share = plan[k - 1]
+    for i, pair in enumerate(pairs):
+        share = plan[i]
         if share is None:
-            results.append(replace(_sweep_pair(pair, bodies, grid), window_deg=pair.window_deg,
-                                   period_deg=pair.period_deg))
+            results.append(replace(swept[i], window_deg=pair.window_deg, period_deg=pair.period_deg))
         else:
             results.append(_shared(assembly, results[share[0]], pair, share[1], float(grid.fine[0])))
-        if k % 5 == 0 or k == len(pairs):
-            progress(f"interference {k}/{len(pairs)} pairs")
+    progress(f"interference {len(pairs)}/{len(pairs)} pairs")
     return results
+
+
+_FORKED: tuple[list[PairSpec], dict[str, Body], "_Grid"] | None = None
+"""The pairs, bodies and grid a forked worker inherits from the sweep that forked it."""
+
+
+def _forked_pair(index: int) -> PairResult:
+    assert _FORKED is not None
+    pairs, bodies, grid = _FORKED
+    return _sweep_pair(pairs[index], bodies, grid)
+
+
+def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "_Grid", *, workers: int,
+                 progress: Progress, total: int) -> list[PairResult]:
+    """Each pair's verdict, in order: in this process, or on ``workers`` forked processes
+    (each pair is swept whole by one of them, so the results are the same)."""
+    global _FORKED
+    done: list[PairResult] = []
+    if workers <= 1 or len(pairs) < 2 or "fork" not in multiprocessing.get_all_start_methods():
+        for k, pair in enumerate(pairs, start=1):
+            done.append(_sweep_pair(pair, bodies, grid))
+            if k % 5 == 0:
+                progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
+        return done
+    _FORKED = (pairs, bodies, grid)
+    try:
+        with multiprocessing.get_context("fork").Pool(min(workers, len(pairs))) as pool:
+            for k, r in enumerate(pool.imap(_forked_pair, range(len(pairs)), chunksize=1), start=1):
+                done.append(r)
+                if k % 5 == 0:
+                    progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
+    finally:
+        _FORKED = None
+    return done
 
 
 def _shared(assembly: Assembly, r: PairResult, pair: PairSpec, shift: symmetry.Shift,
@@ -553,9 +593,12 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     # points at some phase is never the nearer at the smallest distance: only the band
     # up to it counts
     band = 0.0
+    k = grid.k
+    box = {c * k: float(pc.coarse_bound[c]) for c in range(len(grid.phases)) if w0 <= c * k <= w1}
     pp = grid.prism_pair(pc.a, pc.b, dz)
     if pp is not None:
-        first = planar.inside_distance(pp, *pc.mats(w0))
+        near = [w0] + [c for _, c in sorted((v, c) for c, v in box.items())[:planar_walk.SEEDS]]
+        first = min(planar.inside_distance(pp, *pc.mats(i)) for i in near)
         if first <= 0.0:
             return None
         band = float(math.ceil(first / BAND_STEP_MM) * BAND_STEP_MM)
@@ -566,19 +609,18 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     moving, fixed = (pair.a, pair.b) if mdl.moving_is_a else (pair.b, pair.a)
     mo = grid.motion2d(moving, fixed)
     segments = grid.motion_bound(pair.a, pair.b)[w0:w1]
-    k = grid.k
-    box = {c * k: float(pc.coarse_bound[c]) for c in range(len(grid.phases)) if w0 <= c * k <= w1}
-    found = planar_walk.walk(mdl, mo, w0, w1, k=k, segments=segments, box=box, dense=pc.dense_bound)
+    found = planar_walk.walk(mdl, mo, w0, w1, k=k, h=grid.h, segments=segments, box=box, dense=pc.dense_bound)
     pc.q.path += found.intervals if found is not None else 0
     if found is None:
         return None
-    d = found.best
+    d, node = found.best, found.node
     if not mdl.exact:
-        d = pc.distance(found.node, containment=False)     # the parts' own distance there
+        # the 2D distance is a bound: the parts' own distance where it dips deepest
+        d, node = min((pc.distance(i, containment=False), i) for i in [found.node, *found.lows])
         if d == 0.0 or d - found.certified > planar_walk.tolerance(d):
             return None
     nodes = sorted(dict(found.samples).items())
-    result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[found.node]), False,
+    result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[node]), False,
                         certified_min_mm=min(found.certified, d), queries=pc.q,
                         phases_evaluated=pc.evaluated() + found.phases)
     result.samples = (grid.fine[[n for n, _ in nodes]], np.array([v for _, v in nodes]))
@@ -745,6 +787,50 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
         b[t:t + 1] = [bound_of(t), bound_of(t + 1)]
         if not local:
             stale = stale + 1 if d > best - tol else 0
+        if d == 0.0:
+            break
+    return _tighten(pc, nodes, b, bound_of, w0)
+
+
+def _tighten(pc: _Pair, nodes: list[Node], b: list[float], bound_of: Callable[[int], float], w0: int) -> float:
+    """Raise every interval's certified bound to ``planar_walk.certified_goal`` of the
+    smallest clearance measured: first by the box bound at each of its fine nodes, then by
+    halving it with a distance query (``TIGHTEN_BUDGET`` queries at most).
+
+    Returns:
+        The certified minimum (mm): the smallest interval bound.
+    """
+    g = pc.grid
+    lo, hi = nodes[0][0], nodes[-1][0]
+    pc.dense_setup(lo, hi, math.inf)
+    S = cumulative(g.motion_bound(pc.pair.a, pc.pair.b)[lo:hi]) if hi > lo else np.zeros(1)
+    segments = np.diff(S)
+    densed: set[int] = set()
+
+    def dense_of(t: int) -> float:
+        i, j = nodes[t][0], nodes[t + 1][0]
+        return planar_walk.chain(pc.dense_bound(i, j), segments[i - lo:j - lo])
+
+    spent = 0
+    while b:
+        best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
+        goal = planar_walk.certified_goal(best)
+        t = min(range(len(b)), key=lambda t: (b[t], t))
+        if b[t] >= goal:
+            break
+        if t not in densed:
+            densed.add(t)
+            b[t] = max(b[t], dense_of(t))
+            continue
+        i, j = nodes[t][0], nodes[t + 1][0]
+        if j - i <= 1 or spent >= TIGHTEN_BUDGET:
+            break
+        mid = (i + j) // 2
+        d = pc.distance(mid, containment=False)
+        spent += 1
+        nodes.insert(t + 1, (mid, d, pc.overlap_value(mid, d)))
+        b[t:t + 1] = [bound_of(t), bound_of(t + 1)]
+        densed = {u if u < t else u + 1 for u in densed if u != t}
         if d == 0.0:
             break
     return float(min(b))
