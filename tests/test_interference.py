@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from geomgen.interference.motion_bound import bounding_circle, cumulative, segment_bounds
-from geomgen.interference.sweep import REFINE_BUDGET, certified_floor, sweep
+from geomgen.interference.sweep import REFINE_BUDGET, sweep
+from geomgen.interference.tolerance import certified_floor
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold
 import manifold3d as m3d
@@ -200,7 +201,7 @@ def test_the_report_carries_the_certificate(seedmeter_out, seedmeter_report):
     st = inter["stats"]
     assert set(st["queries"]) >= {"distance", "collide", "planar_distance", "planar_overlap", "containment"}
     assert st["phases_evaluated"] > inter["phases"]          # the walk checks between samples
-    assert st["certified_tolerance"] == "0.01 mm + 0.5 x clearance"
+    assert st["certified_tolerance"] == "max(0.01 mm, 2 % of the clearance)"
     assert st["all_clear_pairs_certified"] is True
     for p in inter["pairs"]:
         if p["collides"] or p["kind"] == "joint":

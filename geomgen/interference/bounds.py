@@ -106,6 +106,24 @@ def lower_bound(a: tuple[np.ndarray, np.ndarray], b: tuple[np.ndarray, np.ndarra
     return per_pair.min(axis=(1, 2))
 
 
+def ring_bound(ra: np.ndarray, rb: np.ndarray, ta: np.ndarray, tb: np.ndarray) -> np.ndarray:
+    """(n,) lower bound on the distance of two slabbed parts at each phase from their rings
+    alone (no boxes: a few flops a phase), mm.
+
+    Args:
+        ra, rb: (s, 4) rings (r_min, r_max, z0, z1) of each part's slabs.
+        ta, tb: (n, 3) positions of each part's axis.
+    """
+    d = np.hypot(*(ta[:, :2] - tb[:, :2]).T)[:, None, None]
+    za0, za1 = ra[None, :, None, 2] + ta[:, 2, None, None], ra[None, :, None, 3] + ta[:, 2, None, None]
+    zb0, zb1 = rb[None, None, :, 2] + tb[:, 2, None, None], rb[None, None, :, 3] + tb[:, 2, None, None]
+    dz = np.maximum(0.0, np.maximum(za0 - zb1, zb0 - za1))
+    amin, amax = ra[None, :, None, 0], ra[None, :, None, 1]
+    bmin, bmax = rb[None, None, :, 0], rb[None, None, :, 1]
+    dxy = np.maximum(0.0, np.maximum(np.maximum(d - amax - bmax, bmin - d - amax), amin - d - bmax))
+    return np.sqrt(dxy ** 2 + dz ** 2).min(axis=(1, 2))
+
+
 def boxes_hold(inner: tuple[np.ndarray, np.ndarray], outer: tuple[np.ndarray, np.ndarray], i: int) -> bool:
     """Whether the overall box of ``inner`` lies inside that of ``outer`` at phase i."""
     ilo, ihi = inner[0][i].min(axis=0), inner[1][i].max(axis=0)

@@ -149,7 +149,8 @@ class IntervalBound:
 
 
 def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, j: int, *,
-                   radius: float, moved: float, stride: int = 1) -> IntervalBound | None:
+                   radius: float, moved: float, stride: int = 1, goal: float | None = None
+                   ) -> IntervalBound | None:
     """Lower bound on the distance of two outlines over fine phases i..j.
 
     Args:
@@ -159,6 +160,8 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
         radius: vertex-edge pairs nearer than this (mm) at phase i are followed exactly.
         moved: bound (mm) on how far any point moves against the other outline from i to j.
         stride: the paths are sampled every ``stride`` fine phases (and at j).
+        goal: the bound wanted (mm; default radius - moved): pairs whose plain bound
+            between samples reaches it are not followed along their chords.
 
     Between fine phases each near vertex moves no further than its own chord there, raised
     to the largest of it and its neighbours' and by the arc margin (as ``motion_bound``
@@ -170,6 +173,8 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
     """
     if j < i or radius < 0 or moved < 0:
         raise ValueError("need i <= j, radius >= 0 and moved >= 0")
+    if goal is None:
+        goal = radius - moved
     c, s, tx, ty = motion.c[i], motion.s[i], motion.tx[i], motion.ty[i]
     placed = np.column_stack([c * moving.points[:, 0] - s * moving.points[:, 1] + tx,
                               s * moving.points[:, 0] + c * moving.points[:, 1] + ty])
@@ -205,19 +210,28 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
         d = _point_segment(p, ea, eb)
         f = np.minimum(f, d.min(axis=0))
         if n > 1:
-            # between samples a vertex runs along its chord, within ``_deviation`` of it:
-            # the chord's distance from the edge less that bounds the pair's distance
-            dev = _deviation(x, y)[:, 1:-1][inv]
-            low = _segment_segment(p[:, :-1], p[:, 1:], ea, eb, d[:, :-1], d[:, 1:]) - dev
+            # between samples a vertex moves no further than its path length L, so the pair
+            # keeps (d0 + d1 - L) / 2; where that is short of the goal (a vertex sliding
+            # along an edge), it runs along its chord within ``_deviation`` of it, and the
+            # chord's distance from the edge less that bounds the pair's distance
+            length, dev = _path_steps(x, y)
+            length, dev = length[:, 1:-1][inv], dev[:, 1:-1][inv]
+            da, db = d[:, :-1], d[:, 1:]
+            low = np.where(np.abs(da - db) <= length, (da + db - length) / 2.0, np.minimum(da, db))
+            short = low < goal
+            if short.any():
+                r, q = np.nonzero(short)
+                exact = _segment_segment(p[r, q], p[r, q + 1], ea[r, 0], eb[r, 0], da[r, q], db[r, q]) - dev[r, q]
+                low[r, q] = np.maximum(low[r, q], exact)
             seg = np.minimum(seg, low.min(axis=0))
     far = radius - moved
     path = float(f[0]) if n == 1 else float(seg.min())
     return IntervalBound(min(path, far), path, nodes, f, far)
 
 
-def _deviation(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """(v, m - 1) bound on how far each vertex strays from the chord of each step of its
-    sampled path (v, m), mm.
+def _path_steps(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(v, m - 1) bounds on each vertex's path over each step of its sampled path (v, m):
+    its length, and how far it strays from the step's chord, mm.
 
     As ``motion_bound`` assumes for whole parts, a path turns within a step by no more than
     twice what it turns at the step's ends (the angles between successive chords): then it
@@ -229,7 +243,7 @@ def _deviation(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     dx, dy = np.diff(x, axis=1), np.diff(y, axis=1)
     length = np.hypot(dx, dy)
     if length.shape[1] == 0:
-        return length
+        return length, length
     padded = np.concatenate([length[:, :1], length, length[:, -1:]], axis=1)
     wide = np.maximum(np.maximum(padded[:, :-2], padded[:, 1:-1]), padded[:, 2:])
     one_minus_cos = np.zeros((len(x), length.shape[1] + 1))
@@ -246,7 +260,7 @@ def _deviation(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     ellipse = np.sqrt(np.maximum(bound * bound - length * length, 0.0)) / 2.0
     within = 2.0 * np.maximum(turn[:, :-1], turn[:, 1:]) + 1e-3
     lens = length * np.tan(np.minimum(within, np.pi / 2) / 4.0) / 2.0
-    return np.where(within < np.pi / 2, lens, ellipse) + 1e-12
+    return bound, np.where(within < np.pi / 2, lens, ellipse) + 1e-12
 
 
 def _segment_segment(p0: np.ndarray, p1: np.ndarray, a: np.ndarray, b: np.ndarray,

@@ -24,17 +24,14 @@ import shapely
 from shapely import affinity
 
 from geomgen.interference.paths import Features, Motion2D, features, interval_bound
+from geomgen.interference.tolerance import certified_goal, refine_goal
 
-ABS_TOL_MM = 0.01
-"""Absolute part of the certified tolerance, mm."""
-REL_TOL = 0.02
-"""Relative part of the certified tolerance."""
-AIM = 0.9
-"""The walk aims at this share of the tolerance, so that rounding never crosses it."""
 SAMPLE_MM = 0.15
 """The paths are sampled so that no point moves further than this between samples (mm)."""
 MAX_STRIDE = 25
 """Fine phases between path samples at most."""
+REFINE_SAMPLE_MM = 0.05
+"""How far a point may move between path samples while the smallest distance is sought (mm)."""
 LOWS = 6
 """Dips of the 2D distance where a pair whose 2D distance is only a bound is measured in 3D."""
 CUT_DEG = 1.0
@@ -43,28 +40,8 @@ SEEDS = 3
 """Sampling phases measured first, where the box bound is least."""
 MAX_INTERVALS = 4000
 """Intervals a pair may follow before it is left to the general walk."""
-REFINE_BUDGET = 8
+REFINE_BUDGET = 6
 """Intervals a pair may follow after its certificate, to measure its smallest distance."""
-
-
-def tolerance(clearance: float) -> float:
-    """The certified tolerance (mm) of a clear pair: max(0.01 mm, 2 % of its clearance)."""
-    return max(ABS_TOL_MM, REL_TOL * clearance) if math.isfinite(clearance) else 0.0
-
-
-def certified_goal(clearance: float) -> float:
-    """The bound (mm) every interval is brought up to, given the smallest clearance found."""
-    if not math.isfinite(clearance):
-        return -math.inf
-    return clearance - AIM * tolerance(clearance)
-
-
-def refine_goal(clearance: float) -> float:
-    """Where the search for the smallest clearance stops (mm): no interval's bound lies
-    more than ``ABS_TOL_MM`` below it (``REFINE_BUDGET`` intervals at most)."""
-    if not math.isfinite(clearance):
-        return -math.inf
-    return clearance - AIM * ABS_TOL_MM
 
 
 @dataclass
@@ -274,19 +251,19 @@ class _State:
         for v, i, j in order[:REFINE_BUDGET]:
             if v >= refine_goal(self.best):
                 break
-            self.follow(i, j, certified_goal(self.best), stride=1)
+            self.follow(i, j, certified_goal(self.best), sample_mm=REFINE_SAMPLE_MM)
 
-    def follow(self, i: int, j: int, goal: float, stride: int | None = None) -> float | None:
-        """The near features' bound over fine phases i..j (``paths.interval_bound``),
-        sampled every ``stride`` fine phases (default: as ``SAMPLE_MM`` allows)."""
+    def follow(self, i: int, j: int, goal: float, sample_mm: float = 0.0) -> float | None:
+        """The near features' bound over fine phases i..j (``paths.interval_bound``), the
+        paths sampled so that no point moves more than ``sample_mm`` (default
+        ``SAMPLE_MM``) between samples."""
         self.intervals += 1
         moved = self.moved(i, j)
         fastest = float(self.segments[i - self.w0:j - self.w0].max()) if j > i else 0.0
-        if stride is None:
-            stride = int(min(MAX_STRIDE, max(1, SAMPLE_MM // max(fastest, 1e-9))))
+        stride = int(min(MAX_STRIDE, max(1, (sample_mm or SAMPLE_MM) // max(fastest, 1e-9))))
         # a little beyond the goal, so that the pairs left out end up clear of it
         ib = interval_bound(self.m.moving, self.m.fixed, self.mo, i, j, radius=max(goal, 0.0) + moved + 1e-6,
-                            moved=moved, stride=stride)
+                            moved=moved, stride=stride, goal=goal)
         if ib is None:
             return None
         self.near[(i, j)] = ib.near

@@ -8,12 +8,13 @@ import numpy as np
 
 from geomgen.interference.narrow import Queries
 from geomgen.interference.result import PairResult
-from geomgen.interference.sweep import ABS_TOL_MM, CERTIFIED_FRACTION, FINE_DEG
+from geomgen.interference.sweep import FINE_DEG
+from geomgen.interference.tolerance import ABS_TOL_MM, statement
 
 
 def tolerance_statement() -> str:
     """The certified tolerance in words (report.json and report.md)."""
-    return f"{ABS_TOL_MM:g} mm + {CERTIFIED_FRACTION:g} x clearance"
+    return statement()
 
 
 def pair_entry(r: PairResult) -> dict:

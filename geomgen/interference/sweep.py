@@ -36,21 +36,22 @@ import fcl
 import numpy as np
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
-from geomgen.interference.bounds import boxes_hold, lower_bound, slab_boxes, slab_corners, world_boxes
+from geomgen.interference.bounds import (boxes_hold, lower_bound, ring_bound, slab_boxes, slab_corners,
+                                         world_boxes)
 from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
 from geomgen.interference.narrow import Body, Queries
 from geomgen.interference.paths import Motion2D
 from geomgen.interference.result import PairResult
+from geomgen.interference.tolerance import ABS_TOL_MM, certified_goal, tolerance
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
 from geomgen.parts.solid import Part
 
 Progress = Callable[[str], None]
 
-ABS_TOL_MM = 0.01
-"""Absolute part of the certified tolerance, and the refinement goal at the minimum, mm."""
-CERTIFIED_FRACTION = 0.5
-"""Relative part of the certified tolerance: between checked phases a clear pair may come
-closer than its reported clearance by at most ``ABS_TOL_MM`` plus this fraction of it."""
+WALK_FRACTION = 0.5
+"""The general walk steps as far as lets a clear pair come closer than its clearance by
+``ABS_TOL_MM`` plus this fraction of it between checks; ``_tighten`` then brings the
+certificate within the tolerance."""
 FINE_DEG = 0.01
 """Finest phase step of the walk, deg: collision edges are located to it."""
 REFINE_BUDGET = 24
@@ -66,23 +67,14 @@ SCAN_BUDGET = 48
 """Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
 
-def certified_floor(clearance: float) -> float:
-    """The lowest clearance (mm) the certificate allows a clear pair whose smallest
-    measured clearance is ``clearance``: that less ``ABS_TOL_MM + CERTIFIED_FRACTION * it``,
-    never below 0."""
-    if not math.isfinite(clearance):
-        return 0.0
-    return max(0.0, clearance - ABS_TOL_MM - CERTIFIED_FRACTION * clearance)
-
-
 def step_target(clearance: float) -> float:
     """The distance (mm) the walk lets a pair approach before its next check, given the
-    smallest clearance found so far.  Between checks i and j the certified bound is
+    smallest clearance found so far.  Between checks i and j the bound is
     (d_i + d_j - D) / 2 >= (d_j + target) / 2, so ``target = (1 - 2 r) c - 2 ABS_TOL``
-    (r = ``CERTIFIED_FRACTION``) keeps it above ``certified_floor(c)``; never below 0."""
+    (r = ``WALK_FRACTION``) keeps it above c - ABS_TOL - r c; never below 0."""
     if not math.isfinite(clearance):
         return 0.0
-    return max(0.0, (1.0 - 2.0 * CERTIFIED_FRACTION) * clearance - 2.0 * ABS_TOL_MM)
+    return max(0.0, (1.0 - 2.0 * WALK_FRACTION) * clearance - 2.0 * ABS_TOL_MM)
 
 
 def _body(part: Part) -> Body:
@@ -266,10 +258,10 @@ _FORKED: tuple[list[PairSpec], dict[str, Body], "_Grid"] | None = None
 """The pairs, bodies and grid a forked worker inherits from the sweep that forked it."""
 
 
-def _forked_pair(index: int) -> PairResult:
+def _forked_pair(index: int) -> tuple[int, PairResult]:
     assert _FORKED is not None
     pairs, bodies, grid = _FORKED
-    return _sweep_pair(pairs[index], bodies, grid)
+    return index, _sweep_pair(pairs[index], bodies, grid)
 
 
 def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "_Grid", *, workers: int,
@@ -285,15 +277,19 @@ def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "_Grid", 
                 progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
         return done
     _FORKED = (pairs, bodies, grid)
+    # the pairs of the largest meshes first, so that the workers finish together
+    order = sorted(range(len(pairs)), key=lambda i: (-(len(bodies[pairs[i].a].part.vertices)
+                                                       + len(bodies[pairs[i].b].part.vertices)), i))
+    by_index: dict[int, PairResult] = {}
     try:
         with multiprocessing.get_context("fork").Pool(min(workers, len(pairs))) as pool:
-            for k, r in enumerate(pool.imap(_forked_pair, range(len(pairs)), chunksize=1), start=1):
-                done.append(r)
+            for k, (i, r) in enumerate(pool.imap_unordered(_forked_pair, order, chunksize=1), start=1):
+                by_index[i] = r
                 if k % 5 == 0:
                     progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
     finally:
         _FORKED = None
-    return done
+    return [by_index[i] for i in range(len(pairs))]
 
 
 def _shared(assembly: Assembly, r: PairResult, pair: PairSpec, shift: symmetry.Shift,
@@ -412,25 +408,24 @@ class _Pair:
         self._dense: np.ndarray | None = None
 
     def dense_bound(self, i: int, j: int) -> np.ndarray:
-        """(j - i + 1,) box lower bounds on the distance at every fine node i..j (within the
-        range of ``dense_setup``), mm; computed for the whole range at the first call."""
+        """(j - i + 1,) ring lower bounds on the distance at every fine node i..j (within the
+        range of ``dense_setup``), mm; computed in blocks of ``DENSE_BLOCK`` nodes as needed."""
+        w0, w1 = self._dense_range
         if self._dense is None:
-            w0, w1 = self._dense_range
-            out = np.full(w1 - w0 + 1, self._dense_floor)
+            self._dense = np.full(w1 - w0 + 1, np.nan)
+        out = self._dense
+        for b0 in range((i - w0) // DENSE_BLOCK * DENSE_BLOCK, j - w0 + 1, DENSE_BLOCK):
+            b1 = min(b0 + DENSE_BLOCK, w1 - w0 + 1)
+            if not np.isnan(out[b0]):
+                continue
+            out[b0:b1] = self._dense_floor
             if self._dense_slabs is not None:
-                ca, ra, cb, rb = self._dense_slabs
-                pa, pb = self.grid.poses[self.pair.a], self.grid.poses[self.pair.b]
-                chunk = max(1, 2_000_000 // max(1, len(ra) * len(rb)))
-                for s0 in range(w0, w1 + 1, chunk):
-                    s1 = min(s0 + chunk, w1 + 1)
-                    ma = pose_matrices(pa.translate[s0:s1], pa.rotate_z[s0:s1])
-                    mb = pose_matrices(pb.translate[s0:s1], pb.rotate_z[s0:s1])
-                    lb = lower_bound(world_boxes(ca, ma), world_boxes(cb, mb), ra, rb, ma, mb)
-                    out[s0 - w0:s1 - w0] = np.minimum(lb, self._dense_floor)
-            self.q.bound += w1 - w0 + 1
-            self._dense = out
-        w0 = self._dense_range[0]
-        return self._dense[i - w0:j - w0 + 1]
+                _, ra, _, rb = self._dense_slabs
+                ta = self.grid.poses[self.pair.a].translate[w0 + b0:w0 + b1]
+                tb = self.grid.poses[self.pair.b].translate[w0 + b0:w0 + b1]
+                out[b0:b1] = np.minimum(ring_bound(ra, rb, ta, tb), self._dense_floor)
+            self.q.bound += b1 - b0
+        return out[i - w0:j - w0 + 1]
 
     def _holds(self, i: int) -> bool:
         """Whether one part's box holds the other's at fine node i (containment possible)."""
@@ -542,7 +537,8 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
             pc.colliding(i)
         if pc.hits:
             return _colliding_result(pc, [])
-        best = min(checks, key=pc.distance)
+        best = checks[0]                 # the same gap all round: measured once
+        pc.distance(best)
         return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                           queries=pc.q, phases_evaluated=pc.evaluated())
     w0, w1 = _walk_range(pair, grid)
@@ -570,6 +566,8 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
 
 BAND_STEP_MM = 0.5
 """The band beyond a plate's faces is rounded up to a multiple of this (mm), to share models."""
+DENSE_BLOCK = 2000
+"""Fine nodes the dense box bound is computed for at once."""
 DENSE_SLAB_PAIRS = 16
 """Slab pairs (of the two parts) up to which the walk tries the box bound at every fine phase."""
 
@@ -617,7 +615,7 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     if not mdl.exact:
         # the 2D distance is a bound: the parts' own distance where it dips deepest
         d, node = min((pc.distance(i, containment=False), i) for i in [found.node, *found.lows])
-        if d == 0.0 or d - found.certified > planar_walk.tolerance(d):
+        if d == 0.0 or d - found.certified > tolerance(d):
             return None
     nodes = sorted(dict(found.samples).items())
     result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[node]), False,
@@ -652,7 +650,7 @@ def _walk(pc: _Pair, w0: int, w1: int) -> tuple[list[tuple[int, int]], list[Node
         """The next node to check: as far as the parts cannot close the allowance."""
         target = 0.0 if pc.hits else step_target(best)
         allowance = full - target
-        if pc.z_floor >= (0.0 if pc.hits else certified_floor(best)):
+        if pc.z_floor >= (0.0 if pc.hits else max(0.0, best - ABS_TOL_MM - WALK_FRACTION * best)):
             allowance = max(allowance, over - target)   # the z-apart slab pairs hold the floor
         return furthest_node(S, i - w0, allowance, w1 - w0) + w0
 
@@ -793,7 +791,7 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
 
 
 def _tighten(pc: _Pair, nodes: list[Node], b: list[float], bound_of: Callable[[int], float], w0: int) -> float:
-    """Raise every interval's certified bound to ``planar_walk.certified_goal`` of the
+    """Raise every interval's certified bound to ``tolerance.certified_goal`` of the
     smallest clearance measured: first by the box bound at each of its fine nodes, then by
     halving it with a distance query (``TIGHTEN_BUDGET`` queries at most).
 
@@ -814,7 +812,7 @@ def _tighten(pc: _Pair, nodes: list[Node], b: list[float], bound_of: Callable[[i
     spent = 0
     while b:
         best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
-        goal = planar_walk.certified_goal(best)
+        goal = certified_goal(best)
         t = min(range(len(b)), key=lambda t: (b[t], t))
         if b[t] >= goal:
             break
