@@ -139,10 +139,12 @@ class IntervalBound:
         reliable: f is the outlines' distance wherever f < ``reliable`` (mm).
         near: the near pairs' own bound (the pairs left out not counted): where the
             smallest distance of the interval probably lies.
+        work: near pairs times phases sampled (what the evaluation cost).
     """
 
     bound: float
     near: float
+    work: int
     nodes: np.ndarray
     f: np.ndarray
     reliable: float
@@ -226,7 +228,7 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
             seg = np.minimum(seg, low.min(axis=0))
     far = radius - moved
     path = float(f[0]) if n == 1 else float(seg.min())
-    return IntervalBound(min(path, far), path, nodes, f, far)
+    return IntervalBound(min(path, far), path, (len(mp) + len(fp)) * n, nodes, f, far)
 
 
 def _path_steps(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

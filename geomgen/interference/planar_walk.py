@@ -40,8 +40,9 @@ SEEDS = 3
 """Sampling phases measured first, where the box bound is least."""
 MAX_INTERVALS = 4000
 """Intervals a pair may follow before it is left to the general walk."""
-REFINE_BUDGET = 6
-"""Intervals a pair may follow after its certificate, to measure its smallest distance."""
+REFINE_WORK = 300_000
+"""Near pairs times phases a pair may evaluate after its certificate, to measure its
+smallest distance (a fixed count, so that the result never depends on the machine)."""
 
 
 @dataclass
@@ -96,6 +97,8 @@ class Found:
         samples: (fine phase index, distance) pairs measured on the way, for the plots.
         intervals: intervals evaluated.  phases: fine phases evaluated.
         lows: the fine phases of the deepest dips of the 2D distance, deepest first.
+        complete: no interval may hold a distance more than ``ABS_TOL_MM`` below ``best``
+            (the search for it ended within ``REFINE_WORK``).
     """
 
     certified: float
@@ -105,6 +108,7 @@ class Found:
     intervals: int
     phases: int
     lows: list[int]
+    complete: bool
 
 
 def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, h: float, segments: np.ndarray,
@@ -114,7 +118,7 @@ def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, h: float, segments
     First every interval is brought up to ``certified_goal`` of the smallest distance
     found; then the intervals whose near pairs may come closest are followed at every
     fine phase, until none may come closer than ``refine_goal`` (at most
-    ``REFINE_BUDGET`` of them), so that the smallest distance is measured too.
+    ``REFINE_WORK`` of them), so that the smallest distance is measured too.
 
     Args:
         m, mo: the pair's 2D model and the moving outline's placement at every fine phase.
@@ -157,7 +161,8 @@ class _State:
         self.final: list[float] = []         # bounds of single fine steps, followed
         self.near: dict[tuple[int, int], float] = {}     # the near pairs' own bound, by interval
         self.lowest: dict[tuple[int, int], tuple[float, int]] = {}   # least f and where, by interval
-        self.intervals = self.phases = 0
+        self.intervals = self.phases = self.work = 0
+        self.complete = False               # the smallest distance measured to ``refine_goal``
 
     def measure(self, i: int) -> bool:
         """Measure the 2D distance at fine phase i; False where the outlines overlap."""
@@ -244,14 +249,19 @@ class _State:
 
     def refine(self) -> None:
         """Follow, at every fine phase, the intervals whose near pairs may come closer than
-        ``refine_goal`` of the smallest distance, nearest first (``REFINE_BUDGET`` at most)."""
+        ``refine_goal`` of the smallest distance, nearest first (``REFINE_WORK`` at most)."""
         estimate = {(i, j): lb for lb, i, j, stage in self.heap if stage < 2}   # closed by the box bound
         estimate.update(self.near)
         order = sorted((v, i, j) for (i, j), v in estimate.items())
-        for v, i, j in order[:REFINE_BUDGET]:
+        self.complete = True
+        spent = self.work
+        for v, i, j in order:
             if v >= refine_goal(self.best):
                 break
-            self.follow(i, j, certified_goal(self.best), sample_mm=REFINE_SAMPLE_MM)
+            if self.work - spent >= REFINE_WORK:
+                self.complete = False
+                break
+            self.follow(i, j, refine_goal(self.best), sample_mm=REFINE_SAMPLE_MM)
 
     def follow(self, i: int, j: int, goal: float, sample_mm: float = 0.0) -> float | None:
         """The near features' bound over fine phases i..j (``paths.interval_bound``), the
@@ -266,7 +276,9 @@ class _State:
                             moved=moved, stride=stride, goal=goal)
         if ib is None:
             return None
-        self.near[(i, j)] = ib.near
+        # where no pair came near, all that is known is the bound of the pairs left out
+        self.near[(i, j)] = min(ib.near, ib.bound)
+        self.work += ib.work
         self.phases += len(ib.nodes)
         # every f is the distance of a real vertex-edge pair, so the outlines are no farther
         # apart there: the smallest is where to look (re-measured exactly in ``found``)
@@ -290,7 +302,8 @@ class _State:
         # the 2D distance is only a bound
         dips = sorted(set(self.lowest.values()))
         lows = [n for _, n in dips[:LOWS]]
-        return Found(float(certified), self.best, self.node, self.samples, self.intervals, self.phases, lows)
+        return Found(float(certified), self.best, self.node, self.samples, self.intervals, self.phases, lows,
+                     self.complete)
 
 
 def chain(b: np.ndarray, segments: np.ndarray) -> float:

@@ -59,11 +59,11 @@ REFINE_BUDGET = 24
 REFINE_STALE = 6
 """Refinement away from the best stops after this many queries in a row that found
 nothing lower."""
-COVER = 8
+COVER = 16
 """After the walk, every COVER-th sampling phase is measured unless its box bound rules it out."""
 TIGHTEN_BUDGET = 400
 """Distance queries a pair may spend raising its certificate to the tolerance."""
-SCAN_BUDGET = 48
+SCAN_BUDGET = 16
 """Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
 
@@ -564,6 +564,9 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
                       certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
 
 
+PROJECTION_MATCH_MM = 0.001
+"""How closely (mm) the 3D distance must match the 2D minimum of two parts seen along z
+for the 2D walk's verdict to stand."""
 BAND_STEP_MM = 0.5
 """The band beyond a plate's faces is rounded up to a multiple of this (mm), to share models."""
 DENSE_BLOCK = 2000
@@ -614,8 +617,11 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     d, node = found.best, found.node
     if not mdl.exact:
         # the 2D distance is a bound: the parts' own distance where it dips deepest
+        # (every 2D distance is a lower bound on the 3D one, and the 2D minimum is measured
+        # to ``ABS_TOL_MM``: where the 3D distance matches it, the 3D minimum is measured too;
+        # elsewhere the parts' heights matter, and the general walk measures them)
         d, node = min((pc.distance(i, containment=False), i) for i in [found.node, *found.lows])
-        if d == 0.0 or d - found.certified > tolerance(d):
+        if d == 0.0 or not found.complete or d - found.best > PROJECTION_MATCH_MM:
             return None
     nodes = sorted(dict(found.samples).items())
     result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[node]), False,
