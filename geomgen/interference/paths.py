@@ -32,6 +32,8 @@ PIECE_MM = 2.0
 distance to its pieces)."""
 MAX_WORK = 400_000
 """Largest near pairs x fine phases an interval may evaluate; beyond, the caller splits it."""
+NEIGHBOURS = 48
+"""Edge pieces asked of the k-d tree per vertex at once (a vertex with more in reach asks again)."""
 
 
 @dataclass
@@ -108,10 +110,18 @@ def _near(pts: np.ndarray, f: Features, radius: float, slack: float) -> tuple[np
         return np.zeros(0, dtype=int), np.zeros(0, dtype=int)
     # the nearest piece's midpoint is within half a piece of the nearest point on it
     reach = np.minimum(radius, approx[cand] + f.half + slack) + f.half
-    lists = f.tree.query_ball_point(pts[cand], r=reach)
-    counts = np.fromiter((len(x) for x in lists), dtype=int, count=len(lists))
-    pi = np.repeat(cand, counts)
-    ei = np.fromiter((e for x in lists for e in x), dtype=int, count=int(counts.sum()))
+    k = min(NEIGHBOURS, f.tree.n)
+    dist, idx = f.tree.query(pts[cand], k=k, distance_upper_bound=float(reach.max()))
+    dist, idx = dist.reshape(len(cand), k), idx.reshape(len(cand), k)
+    within = dist <= reach[:, None]
+    full = within[:, -1] & (k < f.tree.n)        # maybe more pieces in reach than were asked for
+    rows, cols = np.nonzero(within & ~full[:, None])
+    pi, ei = cand[rows], idx[rows, cols]
+    if full.any():
+        lists = f.tree.query_ball_point(pts[cand[full]], r=reach[full])
+        counts = np.fromiter((len(x) for x in lists), dtype=int, count=len(lists))
+        pi = np.concatenate([pi, np.repeat(cand[full], counts)])
+        ei = np.concatenate([ei, np.fromiter((e for x in lists for e in x), dtype=int, count=int(counts.sum()))])
     d = _point_segment(pts[pi], f.a[ei], f.b[ei])
     nearest = np.full(len(pts), np.inf)
     np.minimum.at(nearest, pi, d)

@@ -24,12 +24,15 @@ import shapely
 from shapely import affinity
 
 from geomgen.interference.paths import Features, Motion2D, features, interval_bound
-from geomgen.interference.tolerance import certified_goal, refine_goal
+from geomgen.interference.tolerance import certified_goal, refine_goal, tolerance
 
 SAMPLE_MM = 0.15
 """The paths are sampled so that no point moves further than this between samples (mm)."""
-MAX_STRIDE = 25
+MAX_STRIDE = 50
 """Fine phases between path samples at most."""
+INEXACT_REFINE = 4
+"""Where the 2D distance only bounds the 3D one, the search may spend this many times
+``REFINE_WORK``: it must be complete for the verdict to stand."""
 REFINE_SAMPLE_MM = 0.05
 """How far a point may move between path samples while the smallest distance is sought (mm)."""
 LOWS = 6
@@ -40,7 +43,7 @@ SEEDS = 3
 """Sampling phases measured first, where the box bound is least."""
 MAX_INTERVALS = 4000
 """Intervals a pair may follow before it is left to the general walk."""
-REFINE_WORK = 300_000
+REFINE_WORK = 100_000
 """Near pairs times phases a pair may evaluate after its certificate, to measure its
 smallest distance (a fixed count, so that the result never depends on the machine)."""
 
@@ -258,7 +261,7 @@ class _State:
         for v, i, j in order:
             if v >= refine_goal(self.best):
                 break
-            if self.work - spent >= REFINE_WORK:
+            if self.work - spent >= REFINE_WORK * (1 if self.m.exact else INEXACT_REFINE):
                 self.complete = False
                 break
             self.follow(i, j, refine_goal(self.best), sample_mm=REFINE_SAMPLE_MM)
@@ -270,9 +273,14 @@ class _State:
         self.intervals += 1
         moved = self.moved(i, j)
         fastest = float(self.segments[i - self.w0:j - self.w0].max()) if j > i else 0.0
-        stride = int(min(MAX_STRIDE, max(1, (sample_mm or SAMPLE_MM) // max(fastest, 1e-9))))
-        # a little beyond the goal, so that the pairs left out end up clear of it
-        ib = interval_bound(self.m.moving, self.m.fixed, self.mo, i, j, radius=max(goal, 0.0) + moved + 1e-6,
+        # samples as far apart as the tolerance allows (a tenth of it), at least SAMPLE_MM
+        spacing = sample_mm or max(SAMPLE_MM, tolerance(self.best) / 10.0)
+        stride = int(min(MAX_STRIDE, max(1, spacing // max(fastest, 1e-9))))
+        # a little beyond the goal, so that the pairs left out end up clear of it; where the
+        # 2D distance only bounds the 3D one, out to ``refine_goal`` from the start, so that
+        # the search for the smallest distance has near pairs to go on everywhere
+        reach = max(goal, 0.0) if self.m.exact else max(goal, refine_goal(self.best), 0.0)
+        ib = interval_bound(self.m.moving, self.m.fixed, self.mo, i, j, radius=reach + moved + 1e-6,
                             moved=moved, stride=stride, goal=goal)
         if ib is None:
             return None

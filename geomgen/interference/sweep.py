@@ -42,7 +42,7 @@ from geomgen.interference.motion_bound import bounding_circle, chords, cumulativ
 from geomgen.interference.narrow import Body, Queries
 from geomgen.interference.paths import Motion2D
 from geomgen.interference.result import PairResult
-from geomgen.interference.tolerance import ABS_TOL_MM, certified_goal, tolerance
+from geomgen.interference.tolerance import ABS_TOL_MM, certified_goal
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
 from geomgen.parts.solid import Part
 
@@ -241,8 +241,13 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     plan = symmetry.plan_shares(pairs, {n: b.part for n, b in bodies.items()}, grid.poses, h=grid.h, k=grid.k,
                                 cycle=assembly.cycle_deg)
     own = [i for i, share in enumerate(plan) if share is None]
-    swept = dict(zip(own, _sweep_pairs([pairs[i] for i in own], bodies, grid, workers=workers,
-                                       progress=progress, total=len(pairs))))
+    # a pair of identical parts whose distance repeats (arm 1 against arm 2) is swept over
+    # one period of its distance, as a gear mesh is
+    periods = symmetry.self_periods([pairs[i] for i in own], {n: b.part for n, b in bodies.items()},
+                                    grid.poses, h=grid.h, k=grid.k, cycle=assembly.cycle_deg)
+    tasks = [replace(pairs[i], period_deg=periods[t]) if t in periods else pairs[i] for t, i in enumerate(own)]
+    swept = dict(zip(own, _sweep_pairs(tasks, bodies, grid, workers=workers, progress=progress,
+                                       total=len(pairs))))
     results: list[PairResult] = []
     for i, pair in enumerate(pairs):
         share = plan[i]

@@ -216,3 +216,40 @@ def plan_shares(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *,
         if out[i] is None:
             reps.setdefault((key(pr.a), key(pr.b), *head), []).append(i)
     return out
+
+
+def self_periods(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *, h: float, k: int,
+                 cycle: float) -> dict[int, float]:
+    """Pairs of two identical meshes whose distance repeats within the cycle, by index: the
+    period (deg), a whole number of sampling steps.
+
+    When part b's pose in a's frame at phase p equals a's pose in b's frame at phase
+    p + s (arm 2 of the planter is arm 1 half a turn later), the distance at p + s is the
+    distance at p, so one stretch of s degrees holds every verdict.  Pairs over a window,
+    and pairs with a period already, are left as they are.
+    """
+    out: dict[int, float] = {}
+    m = int(round(cycle / h))
+    n = min(len(p.rotate_z) for p in poses.values()) if poses else 0
+    if m < 1 or m % k or abs(m * h - cycle) > 1e-9 * max(1.0, cycle) or n < m + 1:
+        return out
+    for i, pr in enumerate(pairs):
+        if pr.window_deg is not None or pr.period_deg or mesh_key(parts[pr.a]) != mesh_key(parts[pr.b]):
+            continue
+        ab = Poses(poses[pr.a].translate[: m + 1: k], poses[pr.a].rotate_z[: m + 1: k])
+        ba = Poses(poses[pr.b].translate[: m + 1: k], poses[pr.b].rotate_z[: m + 1: k])
+        r_ab, r_ba = relative_motion(ab, ba), relative_motion(ba, ab)
+        if not np.allclose(r_ab[-1], r_ab[0], rtol=0.0, atol=POSE_TOL):
+            continue
+        v = parts[pr.a].vertices
+        radius = float(np.max(np.hypot(v[:, 0], v[:, 1]))) if len(v) else 0.0
+        found = find_shift(r_ab[:-1], r_ba[:-1], radius=radius)
+        if found is None or found[0] == 0:
+            continue
+        fine_ab = relative_motion(poses[pr.a], poses[pr.b])[:m]
+        fine_ba = relative_motion(poses[pr.b], poses[pr.a])[:m]
+        diff = np.abs(np.roll(fine_ab, -found[0] * k, axis=0) - fine_ba)
+        if float(np.max(diff[:, :3])) + radius * float(np.max(diff[:, 3:])) <= POSE_TOL:
+            s = found[0] * k * h
+            out[i] = min(s, cycle - s)       # d(p) = d(p + s) = d(p - s): both are periods
+    return out
