@@ -101,7 +101,8 @@ def widen(c: np.ndarray) -> np.ndarray:
 
 def segment_bounds(pa: Poses, pb: Poses, circle_a: tuple[np.ndarray, float],
                    circle_b: tuple[np.ndarray, float], *,
-                   frames: tuple[tuple[np.ndarray, np.ndarray], ...] = ()) -> np.ndarray:
+                   frames: tuple[tuple[np.ndarray, np.ndarray], ...] = (),
+                   direct: tuple[bool, bool] = (True, True)) -> np.ndarray:
     """(n - 1,) bound, mm, on how much the distance of parts a and b can shrink within
     each segment of the phase grid the poses were sampled on.
 
@@ -113,8 +114,14 @@ def segment_bounds(pa: Poses, pb: Poses, circle_a: tuple[np.ndarray, float],
         pa, pb: the two parts' poses at the same n >= 2 phases.
         circle_a, circle_b: each part's ``bounding_circle`` in its own frame.
         frames: (chords of a, chords of b) seen from other frames, each (n - 1,).
+        direct: whether to take a's points seen from b, and b's seen from a (leave one
+            out where a frame in ``frames`` gives the same: a part that never moves).
     """
-    c = np.minimum(chords(pa, pb, circle_a), chords(pb, pa, circle_b))
+    c = np.full(len(pa.rotate_z) - 1, np.inf)
+    if direct[0]:
+        c = np.minimum(c, chords(pa, pb, circle_a))
+    if direct[1]:
+        c = np.minimum(c, chords(pb, pa, circle_b))
     for ca, cb in frames:
         c = np.minimum(c, ca + cb)
     return c

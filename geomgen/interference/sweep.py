@@ -117,6 +117,7 @@ class _Grid:
     _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
     _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
     _models: dict[tuple[int, int, float], planar_walk.Model | None] = field(default_factory=dict)
+    _still: dict[str, bool] = field(default_factory=dict)
 
     def model(self, a: Body, b: Body, dz: float, band: float) -> planar_walk.Model | None:
         """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
@@ -132,6 +133,8 @@ class _Grid:
             if pp is not None:
                 m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
                                       exact=pp.rest is None)
+            elif a.convex and b.convex:
+                m = None          # FCL measures two convex parts in microseconds: no 2D view
             else:
                 outlines = planar.projection_pair(a.part, b.part, dz)
                 m = None if outlines is None else planar_walk.model([outlines[0]], outlines[1],
@@ -163,8 +166,16 @@ class _Grid:
     def motion_bound(self, a: str, b: str) -> np.ndarray:
         """(N - 1,) bound per fine segment on how much the distance of a and b can shrink."""
         frames = tuple((self.chords(a, f), self.chords(b, f)) for f in range(len(self.frames)))
+        # seen from a part that never moves is seen from the fixed frame, the first of them
         return segment_bounds(self.poses[a], self.poses[b], self.circles[a], self.circles[b],
-                              frames=frames)
+                              frames=frames, direct=(not self.still(b), not self.still(a)))
+
+    def still(self, name: str) -> bool:
+        """Whether part ``name`` keeps one pose at every fine phase (computed once)."""
+        if name not in self._still:
+            p = self.poses[name]
+            self._still[name] = bool(np.ptp(p.translate, axis=0).max() <= 0.0 and np.ptp(p.rotate_z) <= 0.0)
+        return self._still[name]
 
     def matrix(self, name: str, i: int) -> np.ndarray:
         """4x4 transform of part ``name`` at fine node i."""
