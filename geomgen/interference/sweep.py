@@ -620,8 +620,8 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
             return None
         band = float(math.ceil(first / BAND_STEP_MM) * BAND_STEP_MM)
     mdl = grid.model(pc.a, pc.b, dz, band)
-    if mdl is None:
-        return None
+    if mdl is None or (not mdl.exact and min(box.values(), default=1.0) <= 0.0):
+        return None          # seen along z, parts whose boxes meet overlap: the 2D view cannot help
     pc.dense_setup(w0, w1, band if pp is not None else math.inf)
     moving, fixed = (pair.a, pair.b) if mdl.moving_is_a else (pair.b, pair.a)
     mo = grid.motion2d(moving, fixed)
