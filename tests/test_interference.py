@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from geomgen.interference.motion_bound import bounding_circle, cumulative, segment_bounds
-from geomgen.interference.sweep import REFINE_BUDGET, sweep
+from geomgen.interference.sweep import REFINE_BUDGET, SCAN_BUDGET, sweep
 from geomgen.interference.tolerance import certified_floor
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold
@@ -74,11 +74,11 @@ def test_a_part_wholly_inside_another_is_caught():
     assert r.penetration_volume_mm3 == pytest.approx(1000.0, rel=1e-6)
 
 
-def test_far_parts_cost_no_distance_queries_beyond_the_first():
+def test_far_parts_cost_few_distance_queries():
     asm = _two_tubes(lambda p: 500.0 + 0.0 * p)
     (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
-    # one to measure, and the refinement's budget at most: the tube's spin loosens the bound
-    assert r.distance_queries <= 1 + REFINE_BUDGET
+    # a handful to measure and certify, not one per phase: the tube's spin loosens the bound
+    assert r.distance_queries <= 1 + REFINE_BUDGET + SCAN_BUDGET
     assert r.min_clearance_mm == pytest.approx(480.0, abs=0.01)
     assert certified_floor(r.min_clearance_mm) <= r.certified_min_mm <= r.min_clearance_mm
 

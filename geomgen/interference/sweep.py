@@ -42,7 +42,7 @@ from geomgen.interference.motion_bound import bounding_circle, chords, cumulativ
 from geomgen.interference.narrow import Body, Queries
 from geomgen.interference.paths import Motion2D
 from geomgen.interference.result import PairResult
-from geomgen.interference.tolerance import ABS_TOL_MM, certified_goal
+from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, certified_goal
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
 from geomgen.parts.solid import Part
 
@@ -116,24 +116,24 @@ class _Grid:
     circles: dict[str, tuple[np.ndarray, float]]      # each part's bounding circle
     _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
     _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
-    _models: dict[tuple[int, int, float], planar_walk.Model | None] = field(default_factory=dict)
+    _models: dict[tuple[int, int, float, float, bool], planar_walk.Model | None] = field(default_factory=dict)
     _still: dict[str, bool] = field(default_factory=dict)
 
-    def model(self, a: Body, b: Body, dz: float, band: float) -> planar_walk.Model | None:
+    def model(self, a: Body, b: Body, dz: float, band: float, *, convex: bool = False) -> planar_walk.Model | None:
         """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
         plate (exact, unless part of the other lies beyond the plate's height: the part
         within ``band`` of its faces then counts, seen along z), else both seen along z (a
-        lower bound); once per pair of meshes, offset and band."""
+        lower bound; two convex parts only if ``convex``); once per pair of meshes, offset and band."""
         whole = self.prism_pair(a, b, dz)
         if whole is not None and whole.rest is None:
             band = 0.0                               # nothing beyond the plate: one model
-        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9), band)
+        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9), band, convex)
         if key not in self._models:
             pp = whole if whole is None or whole.rest is None else planar.prism_pair(a.part, b.part, dz, band)
             if pp is not None:
                 m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
                                       exact=pp.rest is None)
-            elif a.convex and b.convex:
+            elif a.convex and b.convex and not convex:
                 m = None          # FCL measures two convex parts in microseconds: no 2D view
             else:
                 outlines = planar.projection_pair(a.part, b.part, dz)
@@ -576,6 +576,12 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
         pc.distance(min(nodes, key=lambda n: (n[1], n[0]))[0])
     certified = _refine(pc, nodes, S, w0)
     best = min(pc.exact, key=lambda i: (pc.exact[i], i))
+    if certified < certified_floor(pc.exact[best]):
+        # the motion bound alone cannot certify a part this fast to the tolerance: the 2D
+        # walk follows its near features (its bound holds for the 3D distance too)
+        walked = _planar_walk(pair, pc, grid, w0, w1, convex=True)
+        if walked is not None:
+            certified = min(max(certified, walked[0].certified), pc.exact[best])
     return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                       certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
 
@@ -603,6 +609,35 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     """The verdict of the 2D branch and bound (``planar_walk``), or None where it does not
     apply: parts moving in z, no 2D model, outlines that overlap or may meet (the general
     walk finds the collisions), or a 2D bound too far below the parts' 3D distance."""
+    walked = _planar_walk(pair, pc, grid, w0, w1)
+    if walked is None:
+        return None
+    found, mdl = walked
+    d, node = found.best, found.node
+    if not mdl.exact:
+        # the 2D distance is a bound: the parts' own distance where it dips deepest
+        # (every 2D distance is a lower bound on the 3D one, and the 2D minimum is measured
+        # to ``ABS_TOL_MM``: where the 3D distance matches it, the 3D minimum is measured too;
+        # elsewhere the parts' heights matter, and the general walk measures them)
+        d, node = min((pc.distance(i, containment=False), i) for i in [found.node, *found.lows])
+        if d == 0.0 or not found.complete or d - found.best > PROJECTION_MATCH_MM:
+            return None
+    nodes = sorted(dict(found.samples).items())
+    result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[node]), False,
+                        certified_min_mm=min(found.certified, d), queries=pc.q,
+                        phases_evaluated=pc.evaluated() + found.phases)
+    result.samples = (grid.fine[[n for n, _ in nodes]], np.array([v for _, v in nodes]))
+    return result
+
+
+def _planar_walk(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int, *, convex: bool = False
+                 ) -> tuple[planar_walk.Found, planar_walk.Model] | None:
+    """The 2D walk over fine nodes w0..w1 and its model, or None where it does not apply.
+
+    Args:
+        convex: try two convex parts too (FCL measures them fast, so by default they go
+            to the general walk).
+    """
     if pc.moving_z:
         return None
     dz = float(grid.poses[pair.a].translate[0, 2] - grid.poses[pair.b].translate[0, 2])
@@ -619,7 +654,7 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
         if first <= 0.0:
             return None
         band = float(math.ceil(first / BAND_STEP_MM) * BAND_STEP_MM)
-    mdl = grid.model(pc.a, pc.b, dz, band)
+    mdl = grid.model(pc.a, pc.b, dz, band, convex=convex)
     if mdl is None or (not mdl.exact and min(box.values(), default=1.0) <= 0.0):
         return None          # seen along z, parts whose boxes meet overlap: the 2D view cannot help
     pc.dense_setup(w0, w1, band if pp is not None else math.inf)
@@ -628,23 +663,7 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     segments = grid.motion_bound(pair.a, pair.b)[w0:w1]
     found = planar_walk.walk(mdl, mo, w0, w1, k=k, h=grid.h, segments=segments, box=box, dense=pc.dense_bound)
     pc.q.path += found.intervals if found is not None else 0
-    if found is None:
-        return None
-    d, node = found.best, found.node
-    if not mdl.exact:
-        # the 2D distance is a bound: the parts' own distance where it dips deepest
-        # (every 2D distance is a lower bound on the 3D one, and the 2D minimum is measured
-        # to ``ABS_TOL_MM``: where the 3D distance matches it, the 3D minimum is measured too;
-        # elsewhere the parts' heights matter, and the general walk measures them)
-        d, node = min((pc.distance(i, containment=False), i) for i in [found.node, *found.lows])
-        if d == 0.0 or not found.complete or d - found.best > PROJECTION_MATCH_MM:
-            return None
-    nodes = sorted(dict(found.samples).items())
-    result = PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[node]), False,
-                        certified_min_mm=min(found.certified, d), queries=pc.q,
-                        phases_evaluated=pc.evaluated() + found.phases)
-    result.samples = (grid.fine[[n for n, _ in nodes]], np.array([v for _, v in nodes]))
-    return result
+    return None if found is None else (found, mdl)
 
 
 Node = tuple[int, float, float]
