@@ -2,15 +2,23 @@
 
 Run: .venv/bin/python benchmarks/stages.py [--repeat N] [--step DEG] [--templates a,b]
 
-For each template, prints each stage's median wall time, its share of the whole run
-measured in the same process (the baseline), and the new workshop stages as multiples of
-today's exports (STL + DXF + USD), so the figures compare across machines.
+First, the sweep against building the parts and writing today's exports, from the run's
+own stage timings (``geomgen.timings``, as ``generate --timings`` writes them): the
+median of N ``generate --timings`` runs in fresh processes, the sweep on its default
+worker processes; the target is a
+ratio of at most 1.  Then, for each template, each stage's median wall time, its share
+of the whole run measured in the same process (the baseline), and the new workshop
+stages as multiples of today's exports (STL + DXF + USD), so the figures compare across
+machines.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -27,6 +35,7 @@ from geomgen.manufacturing.plan import Workshop, plan_workshop
 from geomgen.manufacturing.routes import route_parts
 from geomgen.params import load_params
 from geomgen.pipeline import _usd_options, build, run, safe_name
+from geomgen.timings import BASELINE, baseline_s
 
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 EXPORTS = ("stl", "dxf", "usd")
@@ -63,12 +72,40 @@ def _one_run(path: Path, step: float, tmp: Path) -> tuple[dict[str, float], int]
     return rec, sheets
 
 
+def sweep_budget(names: list[str], repeat: int, step: float | None) -> None:
+    """The table of the sweep against the baseline stages: medians of ``repeat`` runs of
+    ``geomgen generate --timings`` in fresh processes, as a user runs it."""
+    print(f"sweep against {' + '.join(BASELINE)} (`generate --timings`, median of {repeat})")
+    print("| template | sweep (s) | baseline (s) | sweep / baseline |")
+    print("|---|---|---|---|")
+    exe = [sys.executable, "-m", "geomgen"]
+    for name in names:
+        path = TEMPLATES / f"{name}.toml"
+        sweeps, bases = [], []
+        with tempfile.TemporaryDirectory() as d:
+            for k in range(repeat):
+                out, timings = Path(d) / f"run{k}", Path(d) / f"t{k}.json"
+                cmd = [*exe, "generate", str(path), "--out", str(out), "--timings", str(timings), "-q"]
+                if step is not None:
+                    cmd += ["--step", f"{step:g}"]
+                subprocess.run(cmd, check=False, capture_output=True)
+                stages = json.loads(timings.read_text())["stages_s"]
+                sweeps.append(stages["sweep"])
+                bases.append(baseline_s(stages))
+        sw, base = statistics.median(sweeps), statistics.median(bases)
+        print(f"| {name} | {sw:.2f} | {base:.2f} | {sw / base:.2f} |", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--step", type=float, default=None, help="sweep step, deg (default: each template's)")
     ap.add_argument("--templates", default="seedmeter,planter,pickup")
+    ap.add_argument("--budget-only", action="store_true", help="only the sweep against the baseline")
     args = ap.parse_args()
+    sweep_budget(args.templates.split(","), args.repeat, args.step)
+    if args.budget_only:
+        return
     for name in args.templates.split(","):
         path = TEMPLATES / f"{name}.toml"
         step = args.step or load_params(path).output.sweep_step

@@ -42,10 +42,10 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
     for r in results:
         total.add(r.queries)
     certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
-    guarantee = (f"Guarantee: between the phases checked no part can move further than the clearance "
-                 f"it had there, so no pair reported clear comes closer at any phase than its certified "
-                 f"minimum (at most {tolerance_statement()} below its reported clearance), and every "
-                 f"collision is reported, its ends located to {FINE_DEG:g} deg.")
+    guarantee = (f"Guarantee: no pair reported clear comes closer at any phase of the cycle (or of its "
+                 f"window) than its certified minimum, which lies at most {tolerance_statement()} below "
+                 f"its reported clearance, and every collision is reported, its ends located to "
+                 f"{FINE_DEG:g} deg.")
     return {
         "collides": any(r.collides for r in results),
         "min_clearance_mm": min((r.min_clearance_mm for r in results), default=math.inf),

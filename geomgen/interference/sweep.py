@@ -1,30 +1,38 @@
 """The certified interference sweep: every checked pair over the whole cycle.
 
-Each pair is walked by conservative advancement on a fine phase grid (``FINE_DEG``).
-At a checked phase the walk knows a lower bound d on the pair's distance: a slab-box
-bound when that is enough to step one sampling step (``output.sweep_step``), else an
-exact query (FCL, or in 2D against a plate, ``planar``).  The next phase it checks is
-the furthest one the parts cannot reach in between: ``motion_bound`` bounds how far any
-point of one part moves against the other, from the poses, and the step may use up d.
-Between two checks with bounds d_i, d_j and motion bound D the distance is at least
-(d_i + d_j - D) / 2 >= d_j / 2: the pair's certified minimum, never below half its
-measured clearance less ``ABS_TOL_MM``.  A contact stops the walk's advance: its run is
-crossed a sampling step at a time and its ends found to the fine step, so no collision
-hides between checks.  Slab pairs apart in z never come closer than their z gap (the
-motion is planar), so they do not slow the walk.
+Three ways, cheapest first, all on a fine phase grid (``FINE_DEG``):
 
-After the walk, the smallest clearance is searched for between the checks: every
-``COVER``-th sampling phase, then those in the weakest certified intervals, unless the
-box bound rules them out, then a branch and bound on the intervals beside the best until
-it is measured to ``ABS_TOL_MM``.
+* **Shared verdicts** (``symmetry``).  A pair in the same relative motion as an earlier
+  one up to a phase shift (the four needle manifolds; arm 2 of the planter half a turn
+  behind arm 1), with byte-identical meshes, takes that pair's verdict, shifted.  A pair of
+  identical parts whose distance repeats is swept over one period of it.
+* **The 2D walk** (``_planar``, ``planar_walk``, ``paths``).  Parts turn about z and keep
+  their height, so where two parts overlap in height their distance is a 2D one: against
+  a plate exactly, and seen along z a lower bound.  Phase intervals are bounded by
+  following the near vertex-edge pairs along their paths, which keeps a constant gap
+  constant while the parts slide past each other (a needle tip over the hopper floor, a
+  gear in its ring), and halved until every bound lies within ``tolerance.certified_goal``
+  of the smallest distance measured.
+* **The general walk** (``_walk``, ``_refine``, ``_tighten``), for collisions, parts
+  moving in z and whatever the 2D walk cannot settle.  At a checked phase the walk knows
+  a lower bound d on the distance (a slab-box bound, else an exact query: FCL, or 2D
+  against a plate); the next phase it checks is the furthest one the parts cannot reach
+  in between (``motion_bound``).  Between checks with bounds d_i, d_j and motion bound D
+  the distance is at least (d_i + d_j - D) / 2.  A contact stops the advance: its run is
+  crossed a sampling step at a time and its ends found to the fine step, so no collision
+  hides between checks.  Afterwards the smallest clearance is searched for between the
+  checks, and the weakest intervals are halved until the certificate is within the
+  tolerance (the 2D walk takes over where the parts move too fast for that).
 
-FCL does not see a part wholly inside another: the walk tests that where it starts
-(one box holding the other), and moving continuously a part cannot get inside another
-without its surface crossing the other's.  A colliding pair gets its intersection
-volume from manifold3d at up to three of its colliding phases, and a depth estimate
-(the intersection's thinnest extent).
+Every clear pair's certified minimum lies within ``tolerance.tolerance`` (max(0.01 mm,
+2 %)) of its measured minimum.  FCL does not see a part wholly inside another: the walk
+tests that where it starts (one box holding the other), and moving continuously a part
+cannot get inside another without its surface crossing the other's.  A colliding pair
+gets its intersection volume from manifold3d at up to three of its colliding phases, and
+a depth estimate (the intersection's thinnest extent).  Pairs are swept on forked worker
+processes (``workers``); each pair whole by one of them, so the result never depends on
+how many.
 """
-
 from __future__ import annotations
 
 import math
