@@ -301,9 +301,15 @@ def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "_Grid", 
                 progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
         return done
     _FORKED = (pairs, bodies, grid)
-    # the pairs of the largest meshes first, so that the workers finish together
-    order = sorted(range(len(pairs)), key=lambda i: (-(len(bodies[pairs[i].a].part.vertices)
-                                                       + len(bodies[pairs[i].b].part.vertices)), i))
+    # the likely dearest first, so that the workers finish together: pairs whose boxes
+    # meet at some sampling phase (a contact to walk through), then the largest meshes
+    def cost(i: int) -> tuple[bool, int, int]:
+        pr = pairs[i]
+        meet = bool((lower_bound(grid.boxes[pr.a], grid.boxes[pr.b], bodies[pr.a].rings, bodies[pr.b].rings,
+                                 grid.mats[pr.a], grid.mats[pr.b]) <= 0.0).any())
+        return (not meet, -(len(bodies[pr.a].part.vertices) + len(bodies[pr.b].part.vertices)), i)
+
+    order = sorted(range(len(pairs)), key=cost)
     by_index: dict[int, PairResult] = {}
     try:
         with multiprocessing.get_context("fork").Pool(min(workers, len(pairs))) as pool:
