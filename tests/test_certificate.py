@@ -114,7 +114,8 @@ def test_the_directional_bound_follows_a_part_sliding_along_a_gap():
     # a needle tip at r = 100 mm turning over a concentric floor 1 mm beyond it: the gap
     # stays 1 mm while the tip travels 35 mm; the plain motion bound allows it to close
     tip = _rect(90.0, 100.0, 0.5)
-    floor = shapely.Point(0, 0).buffer(130.0, quad_segs=256).difference(shapely.Point(0, 0).buffer(101.0, quad_segs=256))
+    ring = [shapely.Point(0, 0).buffer(r, quad_segs=256) for r in (130.0, 101.0)]
+    floor = ring[0].difference(ring[1])
     floor = floor.intersection(shapely.box(-200, -200, 200, 0.0))       # the lower half only
     ph = np.radians(np.linspace(-200.0, -160.0, 4001))                   # 0.01 deg steps
     mo = paths.Motion2D(np.cos(ph), np.sin(ph), np.zeros_like(ph), np.zeros_like(ph))
