@@ -60,23 +60,51 @@ class Queries:
         return {k: getattr(self, k) for k in self.KINDS}
 
 
+class Geometry:
+    """A mesh's FCL geometry, built at its first use (a pair the 2D walk settles never
+    needs it), shared by the parts with that mesh."""
+
+    def __init__(self, part: Part) -> None:
+        self.part = part
+        self._geom: object | None = None
+
+    @property
+    def geom(self) -> object:
+        if self._geom is None:
+            self._geom = fcl_geometry(self.part)[0]
+        return self._geom
+
+
 @dataclass
 class Body:
     """A part's FCL geometry and its slab bounds (see ``bounds.slab_boxes``).
 
     Attributes:
-        part: the part.  geom: its FCL geometry.  obj: a collision object placed by each query.
+        part: the part.  shared: its mesh's FCL geometry, built when first asked for.
         corners: (s, 8, 3) local box corners of each slab.  rings: (s, 4) r_min, r_max, z0, z1.
-        convex: the geometry is an ``fcl.Convex``.
+        convex: the mesh is convex (its FCL geometry is an ``fcl.Convex``).
+        circle: the part's ``motion_bound.bounding_circle``.
     """
 
     part: Part
-    geom: object
-    obj: fcl.CollisionObject
+    shared: Geometry
     corners: np.ndarray
     rings: np.ndarray
     convex: bool = False
     circle: tuple[np.ndarray, float] = field(default=(np.zeros(2), 0.0))
+    _obj: fcl.CollisionObject | None = field(default=None, repr=False)
+
+    @property
+    def geom(self) -> object:
+        """The FCL geometry (built once per mesh)."""
+        return self.shared.geom
+
+    @property
+    def obj(self) -> fcl.CollisionObject:
+        """This part's collision object, placed by each query (made at its first use)."""
+        if self._obj is None:
+            self._obj = fcl.CollisionObject(self.geom, fcl.Transform())
+        return self._obj
 
 
 def is_convex(vertices: np.ndarray, faces: np.ndarray, tol: float = 1e-7) -> bool:
@@ -94,11 +122,17 @@ def is_convex(vertices: np.ndarray, faces: np.ndarray, tol: float = 1e-7) -> boo
     return bool(np.all(vertices @ normal.T - offset <= tol * scale))
 
 
+def convex_mesh(part: Part) -> bool:
+    """Whether the part's mesh is simple and convex enough to be an ``fcl.Convex``."""
+    return len(part.faces) <= 2000 and is_convex(np.asarray(part.vertices, dtype=float),
+                                                 np.asarray(part.faces, dtype=np.int64))
+
+
 def fcl_geometry(part: Part) -> tuple[object, bool]:
     """(geometry, convex) for a part: ``fcl.Convex`` when convex, else a BVH model."""
     v = np.ascontiguousarray(part.vertices, dtype=float)
     f = np.ascontiguousarray(part.faces, dtype=np.int64)
-    if len(f) <= 2000 and is_convex(v, f):
+    if convex_mesh(part):
         flat = np.column_stack([np.full(len(f), 3), f]).ravel()
         return fcl.Convex(v, len(f), flat), True
     bvh = fcl.BVHModel()
@@ -183,5 +217,5 @@ def penetration(a: Body, b: Body, ma: np.ndarray, mb: np.ndarray,
     return vol, depth, (pts.min(axis=0) + pts.max(axis=0)) / 2.0
 
 
-__all__ = ["Body", "Queries", "collide", "distance", "fcl_geometry", "holds", "inside", "is_convex",
-           "penetration", "transform", "winding_number"]
+__all__ = ["Body", "Geometry", "Queries", "collide", "convex_mesh", "distance", "fcl_geometry", "holds", "inside",
+           "is_convex", "penetration", "transform", "winding_number"]

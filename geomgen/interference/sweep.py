@@ -40,7 +40,6 @@ import multiprocessing
 from dataclasses import dataclass, field, replace
 from typing import Callable
 
-import fcl
 import numpy as np
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
@@ -86,10 +85,9 @@ def step_target(clearance: float) -> float:
 
 
 def _body(part: Part) -> Body:
-    geom, convex = narrow.fcl_geometry(part)
     boxes, rings = slab_boxes(part.vertices, part.faces)
-    return Body(part, geom, fcl.CollisionObject(geom, fcl.Transform()), slab_corners(boxes), rings,
-                convex, bounding_circle(part.vertices))
+    return Body(part, narrow.Geometry(part), slab_corners(boxes), rings, narrow.convex_mesh(part),
+                bounding_circle(part.vertices))
 
 
 def _bodies(assembly: Assembly, names: set[str]) -> dict[str, Body]:
@@ -101,8 +99,7 @@ def _bodies(assembly: Assembly, names: set[str]) -> dict[str, Body]:
             key = id(p.vertices)
             if key not in shared:
                 shared[key] = _body(p)
-            s = shared[key]
-            out[p.name] = replace(s, part=p, obj=fcl.CollisionObject(s.geom, fcl.Transform()))
+            out[p.name] = replace(shared[key], part=p, _obj=None)
     return out
 
 
