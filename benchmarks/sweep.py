@@ -31,7 +31,8 @@ import numpy as np
 
 from geomgen.interference import narrow
 from geomgen.interference.bounds import lower_bound
-from geomgen.interference.sweep import _bodies, _grid, _walk_range, sweep
+from geomgen.interference.grid import make_bodies, make_grid
+from geomgen.interference.sweep import _walk_range, sweep
 from geomgen.params import load_params
 from geomgen.pipeline import build, run
 
@@ -47,8 +48,8 @@ def fixed_sweep(assembly, step: float) -> tuple[dict, narrow.Queries, float]:
     t0 = time.perf_counter()
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
-    bodies = _bodies(assembly, names)
-    grid = _grid(assembly, names, phases, bodies)      # the same parts, poses and bounds
+    bodies = make_bodies(assembly, names)
+    grid = make_grid(assembly, names, phases, bodies)      # the same parts, poses and bounds
     q = narrow.Queries()
     out = {}
     for pair in assembly.pairs:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from geomgen.interference import narrow, planar
-from geomgen.interference.sweep import _body
+from geomgen.interference.grid import _body
 from geomgen.mechanisms.assembly import pose_matrices
 from geomgen.parts.solid import cylinder_x, cylinder_z, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Contour, PlateProfile, circle_contour

@@ -8,7 +8,7 @@ import numpy as np
 
 from geomgen.interference.narrow import Queries
 from geomgen.interference.result import PairResult
-from geomgen.interference.sweep import FINE_DEG
+from geomgen.interference.grid import FINE_DEG
 from geomgen.interference.tolerance import ABS_TOL_MM, statement
 
 

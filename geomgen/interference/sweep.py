@@ -37,21 +37,20 @@ from __future__ import annotations
 
 import math
 import multiprocessing
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from typing import Callable
 
 import numpy as np
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
-from geomgen.interference.bounds import (boxes_hold, lower_bound, ring_bound, slab_boxes, slab_corners,
+from geomgen.interference.bounds import (boxes_hold, lower_bound, ring_bound, slab_corners,
                                          world_boxes)
-from geomgen.interference.motion_bound import bounding_circle, chords, cumulative, furthest_node, segment_bounds
+from geomgen.interference.motion_bound import cumulative, furthest_node
+from geomgen.interference.grid import Grid, make_bodies, make_grid
 from geomgen.interference.narrow import Body, Queries
-from geomgen.interference.paths import Motion2D
 from geomgen.interference.result import PairResult
 from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, certified_goal
-from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, pose_matrices
-from geomgen.parts.solid import Part
+from geomgen.mechanisms.assembly import Assembly, PairSpec
 
 Progress = Callable[[str], None]
 
@@ -59,8 +58,6 @@ WALK_FRACTION = 0.5
 """The general walk steps as far as lets a clear pair come closer than its clearance by
 ``ABS_TOL_MM`` plus this fraction of it between checks; ``_tighten`` then brings the
 certificate within the tolerance."""
-FINE_DEG = 0.01
-"""Finest phase step of the walk, deg: collision edges are located to it."""
 REFINE_BUDGET = 24
 """Distance queries a pair may spend refining its minimum after the walk."""
 REFINE_STALE = 6
@@ -84,153 +81,6 @@ def step_target(clearance: float) -> float:
     return max(0.0, (1.0 - 2.0 * WALK_FRACTION) * clearance - 2.0 * ABS_TOL_MM)
 
 
-def _body(part: Part) -> Body:
-    boxes, rings = slab_boxes(part.vertices, part.faces)
-    return Body(part, narrow.Geometry(part), slab_corners(boxes), rings, narrow.convex_mesh(part),
-                bounding_circle(part.vertices))
-
-
-def _bodies(assembly: Assembly, names: set[str]) -> dict[str, Body]:
-    """One FCL geometry per mesh (parts that share a mesh share it), one object per part."""
-    shared: dict[int, Body] = {}
-    out = {}
-    for p in assembly.parts:
-        if p.name in names:
-            key = id(p.vertices)
-            if key not in shared:
-                shared[key] = _body(p)
-            out[p.name] = replace(shared[key], part=p, _obj=None)
-    return out
-
-
-@dataclass
-class _Grid:
-    """The coarse grid (the user's step) inside the fine grid of the walk.
-
-    Coarse phase c is fine node c * k; fine node i is at phase start + i * h.
-    """
-
-    phases: np.ndarray            # (n,) coarse phases, deg
-    k: int                        # fine nodes per coarse step
-    h: float                      # fine step, deg
-    fine: np.ndarray              # (n * k + 1,) fine phases, deg (the last closes the cycle)
-    poses: dict[str, Poses]       # each part's poses at the fine phases
-    mats: dict[str, np.ndarray]   # each part's (n, 4, 4) transforms at the coarse phases
-    boxes: dict[str, tuple[np.ndarray, np.ndarray]]   # slab world boxes at the coarse phases
-    frames: list[Poses]           # fixed and turning-in-place frames to bound motion in
-    circles: dict[str, tuple[np.ndarray, float]]      # each part's bounding circle
-    _chords: dict[tuple[str, int], np.ndarray] = field(default_factory=dict)
-    _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
-    _models: dict[tuple[int, int, float, float, bool], planar_walk.Model | None] = field(default_factory=dict)
-    _still: dict[str, bool] = field(default_factory=dict)
-
-    def model(self, a: Body, b: Body, dz: float, band: float, *, convex: bool = False) -> planar_walk.Model | None:
-        """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
-        plate (exact, unless part of the other lies beyond the plate's height: the part
-        within ``band`` of its faces then counts, seen along z), else both seen along z (a
-        lower bound; two convex parts only if ``convex``); once per pair of meshes, offset and band."""
-        whole = self.prism_pair(a, b, dz)
-        if whole is not None and whole.rest is None:
-            band = 0.0                               # nothing beyond the plate: one model
-        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9), band, convex)
-        if key not in self._models:
-            pp = whole if whole is None or whole.rest is None else planar.prism_pair(a.part, b.part, dz, band)
-            if pp is not None:
-                m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
-                                      exact=pp.rest is None)
-            elif a.convex and b.convex and not convex:
-                m = None          # FCL measures two convex parts in microseconds: no 2D view
-            else:
-                outlines = planar.projection_pair(a.part, b.part, dz)
-                m = None if outlines is None else planar_walk.model([outlines[0]], outlines[1],
-                                                                    moving_is_a=True, exact=False)
-            self._models[key] = m
-        return self._models[key]
-
-    def motion2d(self, moving: str, fixed: str) -> Motion2D:
-        """Part ``moving``'s placement in part ``fixed``'s frame at every fine phase."""
-        r = symmetry.relative_motion(self.poses[moving], self.poses[fixed])
-        return Motion2D(r[:, 3], r[:, 4], r[:, 0], r[:, 1])
-
-    def prism_pair(self, a: Body, b: Body, dz: float):
-        """The 2D set-up of two parts at height offset dz (``planar.prism_pair``), once per
-        pair of meshes and offset."""
-        key = (id(a.part.vertices), id(b.part.vertices), round(dz, 9))
-        if key not in self._prisms:
-            self._prisms[key] = planar.prism_pair(a.part, b.part, dz)
-        return self._prisms[key]
-
-    def chords(self, name: str, frame: int) -> np.ndarray:
-        """(N - 1,) motion bound of part ``name``'s points per fine segment, seen from
-        frame ``frame`` (computed once)."""
-        key = (name, frame)
-        if key not in self._chords:
-            self._chords[key] = chords(self.poses[name], self.frames[frame], self.circles[name])
-        return self._chords[key]
-
-    def motion_bound(self, a: str, b: str) -> np.ndarray:
-        """(N - 1,) bound per fine segment on how much the distance of a and b can shrink."""
-        frames = tuple((self.chords(a, f), self.chords(b, f)) for f in range(len(self.frames)))
-        # seen from a part that never moves is seen from the fixed frame, the first of them
-        return segment_bounds(self.poses[a], self.poses[b], self.circles[a], self.circles[b],
-                              frames=frames, direct=(not self.still(b), not self.still(a)))
-
-    def still(self, name: str) -> bool:
-        """Whether part ``name`` keeps one pose at every fine phase (computed once)."""
-        if name not in self._still:
-            p = self.poses[name]
-            self._still[name] = bool(np.ptp(p.translate, axis=0).max() <= 0.0 and np.ptp(p.rotate_z) <= 0.0)
-        return self._still[name]
-
-    def matrix(self, name: str, i: int) -> np.ndarray:
-        """4x4 transform of part ``name`` at fine node i."""
-        p = self.poses[name]
-        if i % self.k == 0 and i // self.k < len(self.phases):
-            return self.mats[name][i // self.k]
-        return pose_matrices(p.translate[i:i + 1], p.rotate_z[i:i + 1])[0]
-
-
-def _grid(assembly: Assembly, names: set[str], phases: np.ndarray, bodies: dict[str, Body]) -> _Grid:
-    if len(phases) > 1:
-        step = float(phases[1] - phases[0])
-        if step <= 0 or not np.allclose(np.diff(phases), step, rtol=0.0, atol=1e-9 * max(1.0, step)):
-            raise ValueError("the sweep needs evenly spaced, increasing phases")
-    else:
-        step = assembly.cycle_deg
-    k = max(1, int(math.ceil(step / FINE_DEG - 1e-9)))
-    h = step / k
-    fine = phases[0] + h * np.arange(len(phases) * k + 1)
-    poses = assembly.motion(fine)
-    poses = {n: poses[n] for n in names}
-    mats = {n: pose_matrices(poses[n].translate[::k][:len(phases)], poses[n].rotate_z[::k][:len(phases)])
-            for n in names}
-    boxes = {n: world_boxes(bodies[n].corners, mats[n]) for n in names}
-    return _Grid(phases, k, h, fine, poses, mats, boxes, _frames(poses, len(fine)),
-                 {n: bodies[n].circle for n in names})
-
-
-MAX_FRAMES = 6
-"""Frames, the fixed one included, that motion bounds are taken in."""
-
-
-def _frames(poses: dict[str, Poses], n: int) -> list[Poses]:
-    """The fixed frame and the distinct frames of parts that turn in place (a carrier):
-    two parts on a carrier move little against it however fast they move in the machine."""
-    out = [Poses(np.zeros((n, 3)), np.zeros(n))]
-    seen = {b""}
-    for name in sorted(poses):
-        p = poses[name]
-        if np.ptp(p.translate, axis=0).max() > 1e-9:
-            continue
-        turn = np.round(p.rotate_z - p.rotate_z[0], 9)
-        # a frame turning about a fixed point: the same whatever its angle at phase 0
-        key = b"" if not turn.any() else np.round(p.translate[0, :2], 9).tobytes() + turn.tobytes()
-        if key not in seen and len(out) < MAX_FRAMES:
-            seen.add(key)
-            out.append(p)
-    return out
-
-
 def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
           progress: Progress = lambda s: None, workers: int = 1) -> list[PairResult]:
     """Check every pair of ``assembly`` over its whole cycle.
@@ -251,8 +101,8 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     """
     phases = np.asarray(phases_deg, dtype=float)
     names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
-    bodies = _bodies(assembly, names)
-    grid = _grid(assembly, names, phases, bodies)
+    bodies = make_bodies(assembly, names)
+    grid = make_grid(assembly, names, phases, bodies)
     pairs = list(assembly.pairs)
     plan = symmetry.plan_shares(pairs, {n: b.part for n, b in bodies.items()}, grid.poses, h=grid.h, k=grid.k,
                                 cycle=assembly.cycle_deg)
@@ -275,7 +125,7 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     return results
 
 
-_FORKED: tuple[list[PairSpec], dict[str, Body], "_Grid"] | None = None
+_FORKED: tuple[list[PairSpec], dict[str, Body], "Grid"] | None = None
 """The pairs, bodies and grid a forked worker inherits from the sweep that forked it."""
 
 
@@ -285,7 +135,7 @@ def _forked_pair(index: int) -> tuple[int, PairResult]:
     return index, _sweep_pair(pairs[index], bodies, grid)
 
 
-def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "_Grid", *, workers: int,
+def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "Grid", *, workers: int,
                  progress: Progress, total: int) -> list[PairResult]:
     """Each pair's verdict, in order: in this process, or on ``workers`` forked processes
     (each pair is swept whole by one of them, so the results are the same)."""
@@ -338,7 +188,7 @@ def _shared(assembly: Assembly, r: PairResult, pair: PairSpec, shift: symmetry.S
                             point=point)
 
 
-def _walk_range(pair: PairSpec, grid: _Grid) -> tuple[int, int]:
+def _walk_range(pair: PairSpec, grid: Grid) -> tuple[int, int]:
     """First and last fine node the pair is checked over."""
     last = len(grid.fine) - 1
     if pair.window_deg is not None:
@@ -356,7 +206,7 @@ def _walk_range(pair: PairSpec, grid: _Grid) -> tuple[int, int]:
 class _Pair:
     """The queries of one pair at fine nodes, cached, counted."""
 
-    def __init__(self, pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> None:
+    def __init__(self, pair: PairSpec, bodies: dict[str, Body], grid: Grid) -> None:
         self.pair, self.grid = pair, grid
         self.a, self.b = bodies[pair.a], bodies[pair.b]
         self.q = Queries()
@@ -546,7 +396,7 @@ class _Pair:
         return self._node_bound(i, self.overlap_z)
 
 
-def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairResult:
+def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: Grid) -> PairResult:
     pc = _Pair(pair, bodies, grid)
     result = _verdict(pair, pc, grid)
     if result.samples is None:
@@ -555,7 +405,7 @@ def _sweep_pair(pair: PairSpec, bodies: dict[str, Body], grid: _Grid) -> PairRes
     return result
 
 
-def _verdict(pair: PairSpec, pc: "_Pair", grid: _Grid) -> PairResult:
+def _verdict(pair: PairSpec, pc: "_Pair", grid: Grid) -> PairResult:
     k, n = grid.k, len(grid.phases)
     if pair.kind == "joint":
         # a turn about the common axis, bore and shaft round: the same state all round
@@ -616,7 +466,7 @@ def _merged_slabs(corners: np.ndarray, rings: np.ndarray) -> tuple[np.ndarray, n
     return slab_corners(box), ring
 
 
-def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairResult | None:
+def _planar(pair: PairSpec, pc: "_Pair", grid: Grid, w0: int, w1: int) -> PairResult | None:
     """The verdict of the 2D branch and bound (``planar_walk``), or None where it does not
     apply: parts moving in z, no 2D model, outlines that overlap or may meet (the general
     walk finds the collisions), or a 2D bound too far below the parts' 3D distance."""
@@ -641,7 +491,7 @@ def _planar(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int) -> PairR
     return result
 
 
-def _planar_walk(pair: PairSpec, pc: "_Pair", grid: _Grid, w0: int, w1: int, *, convex: bool = False
+def _planar_walk(pair: PairSpec, pc: "_Pair", grid: Grid, w0: int, w1: int, *, convex: bool = False
                  ) -> tuple[planar_walk.Found, planar_walk.Model] | None:
     """The 2D walk over fine nodes w0..w1 and its model, or None where it does not apply.
 
