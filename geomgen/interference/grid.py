@@ -22,6 +22,9 @@ from geomgen.parts.solid import Part
 
 FINE_DEG = 0.01
 """Finest phase step of the walks, deg: collision edges are located to it."""
+PROJECTION_FACES = 1_000_000
+"""Two parts seen along z get a 2D view only where their face counts multiply to at least
+this (FCL is slow on interlocked large meshes, such as two needle manifolds)."""
 
 
 def _body(part: Part) -> Body:
@@ -78,8 +81,9 @@ class Grid:
             if pp is not None:
                 m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
                                       exact=pp.rest is None)
-            elif a.convex and b.convex and not convex:
-                m = None          # FCL measures two convex parts in microseconds: no 2D view
+            elif not convex and (a.convex and b.convex
+                                 or len(a.part.faces) * len(b.part.faces) < PROJECTION_FACES):
+                m = None          # FCL measures small or convex parts in microseconds: no 2D view
             else:
                 outlines = planar.projection_pair(a.part, b.part, dz)
                 m = None if outlines is None else planar_walk.model([outlines[0]], outlines[1],
