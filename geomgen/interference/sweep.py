@@ -35,6 +35,7 @@ how many.
 """
 from __future__ import annotations
 
+import heapq
 import math
 import multiprocessing
 from dataclasses import replace
@@ -689,51 +690,54 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
             stale = stale + 1 if d > best - tol else 0
         if d == 0.0:
             break
-    return _tighten(pc, nodes, b, bound_of, w0)
+    return _tighten(pc, nodes, b, S, w0)
 
 
-def _tighten(pc: _Pair, nodes: list[Node], b: list[float], bound_of: Callable[[int], float], w0: int) -> float:
+def _tighten(pc: _Pair, nodes: list[Node], b: list[float], S: np.ndarray, w0: int) -> float:
     """Raise every interval's certified bound to ``tolerance.certified_goal`` of the
-    smallest clearance measured: first by the box bound at each of its fine nodes, then by
-    halving it with a distance query (``TIGHTEN_BUDGET`` queries at most).
+    smallest clearance measured: first by the ring bound at each of its fine nodes, then
+    by halving it with a distance query (``TIGHTEN_BUDGET`` queries at most), weakest first.
+
+    Args:
+        nodes: the checked nodes, in order; b: the bound over each interval between them.
+        S: the cumulative motion bound from fine node w0.
 
     Returns:
         The certified minimum (mm): the smallest interval bound.
     """
-    g = pc.grid
     lo, hi = nodes[0][0], nodes[-1][0]
     pc.dense_setup(lo, hi, math.inf)
-    S = cumulative(g.motion_bound(pc.pair.a, pc.pair.b)[lo:hi]) if hi > lo else np.zeros(1)
     segments = np.diff(S)
-    densed: set[int] = set()
-
-    def dense_of(t: int) -> float:
-        i, j = nodes[t][0], nodes[t + 1][0]
-        return planar_walk.chain(pc.dense_bound(i, j), segments[i - lo:j - lo])
-
+    best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
+    # (bound, first node, last node, ring bound taken)
+    heap = [(b[t], nodes[t], nodes[t + 1], False) for t in range(len(b))]
+    heapq.heapify(heap)
+    final: list[float] = []
     spent = 0
-    while b:
-        best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
-        goal = certified_goal(best)
-        t = min(range(len(b)), key=lambda t: (b[t], t))
-        if b[t] >= goal:
+    while heap:
+        bound, u, v, densed = heap[0]
+        if bound >= certified_goal(best):
             break
-        if t not in densed:
-            densed.add(t)
-            b[t] = max(b[t], dense_of(t))
+        heapq.heappop(heap)
+        i, j = u[0], v[0]
+        if not densed:
+            ring = planar_walk.chain(pc.dense_bound(i, j), segments[i - w0:j - w0])
+            heapq.heappush(heap, (max(bound, ring), u, v, True))
             continue
-        i, j = nodes[t][0], nodes[t + 1][0]
         if j - i <= 1 or spent >= TIGHTEN_BUDGET:
-            break
+            final.append(bound)                   # as far as it goes
+            continue
         mid = (i + j) // 2
         d = pc.distance(mid, containment=False)
         spent += 1
-        nodes.insert(t + 1, (mid, d, pc.overlap_value(mid, d)))
-        b[t:t + 1] = [bound_of(t), bound_of(t + 1)]
-        densed = {u if u < t else u + 1 for u in densed if u != t}
         if d == 0.0:
+            final.append(0.0)
             break
-    return float(min(b))
+        best = min(best, d)
+        m = (mid, d, pc.overlap_value(mid, d))
+        heapq.heappush(heap, (_certified(pc, u, m, S[mid - w0] - S[i - w0]), u, m, False))
+        heapq.heappush(heap, (_certified(pc, m, v, S[j - w0] - S[mid - w0]), m, v, False))
+    return float(min(final + [h[0] for h in heap]))
 
 
 def _measure(pc: _Pair, candidates: list[tuple[float, int]], limit: int | None = None) -> None:
