@@ -228,6 +228,7 @@ class _Pair:
         self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
         self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
         self._nodes: dict[int, tuple] = {}     # fine node -> transforms and slab world boxes
+        self._mats: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._bounds: dict[tuple[int, bool], float] = {}
         # in 2D where that is the quicker way (measured, benchmarks/sweep.py): a part that is
         # not a plate against a plate (FCL is slow on long parallel meshes), and gear teeth
@@ -241,7 +242,11 @@ class _Pair:
         return len(self.queried)
 
     def mats(self, i: int) -> tuple[np.ndarray, np.ndarray]:
-        return self.grid.matrix(self.pair.a, i), self.grid.matrix(self.pair.b, i)
+        """The two parts' 4x4 transforms at fine node i (computed once)."""
+        m = self._mats.get(i)
+        if m is None:
+            m = self._mats[i] = (self.grid.matrix(self.pair.a, i), self.grid.matrix(self.pair.b, i))
+        return m
 
     def _node(self, i: int) -> tuple[np.ndarray, np.ndarray, tuple, tuple]:
         """(ma, mb, boxes of a, boxes of b) at fine node i, computed once."""
