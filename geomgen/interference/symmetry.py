@@ -233,8 +233,18 @@ def self_periods(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *
     n = min(len(p.rotate_z) for p in poses.values()) if poses else 0
     if m < 1 or m % k or abs(m * h - cycle) > 1e-9 * max(1.0, cycle) or n < m + 1:
         return out
+    keys: dict[int, bytes] = {}
+
+    def key(name: str) -> bytes:
+        v = parts[name].vertices
+        if id(v) not in keys:
+            keys[id(v)] = mesh_key(parts[name])
+        return keys[id(v)]
+
     for i, pr in enumerate(pairs):
-        if pr.window_deg is not None or pr.period_deg or mesh_key(parts[pr.a]) != mesh_key(parts[pr.b]):
+        if pr.window_deg is not None or pr.period_deg or len(parts[pr.a].vertices) != len(parts[pr.b].vertices):
+            continue
+        if key(pr.a) != key(pr.b):
             continue
         ab = Poses(poses[pr.a].translate[: m + 1: k], poses[pr.a].rotate_z[: m + 1: k])
         ba = Poses(poses[pr.b].translate[: m + 1: k], poses[pr.b].rotate_z[: m + 1: k])
