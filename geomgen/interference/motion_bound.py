@@ -133,6 +133,14 @@ def cumulative(bounds: np.ndarray) -> np.ndarray:
     return np.concatenate([[0.0], np.cumsum(bounds)])
 
 
+def two_sided(da: np.ndarray, db: np.ndarray, moved: np.ndarray) -> np.ndarray:
+    """Lower bound (mm) on a distance anywhere between two phases where it is at least da
+    and db, when it can fall by no more than ``moved`` between them (elementwise): from
+    either end, (da + db - moved) / 2 where the ends are within ``moved`` of each other,
+    else the smaller end."""
+    return np.where(np.abs(da - db) <= moved, (da + db - moved) / 2.0, np.minimum(da, db))
+
+
 def furthest_node(S: np.ndarray, i: int, allowance: float, last: int) -> int:
     """The furthest node j in (i, last] with S[j] - S[i] <= allowance (mm), at least i + 1.
 

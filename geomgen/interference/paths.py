@@ -25,7 +25,7 @@ import numpy as np
 import shapely
 from scipy.spatial import cKDTree
 
-from geomgen.interference.motion_bound import ARC_MARGIN
+from geomgen.interference.motion_bound import ARC_MARGIN, two_sided
 
 PIECE_MM = 2.0
 """Edges are indexed in pieces no longer than this (the distance to an edge is the least
@@ -229,7 +229,7 @@ def interval_bound(moving: Features, fixed: Features, motion: Motion2D, i: int, 
             length, dev = _path_steps(x, y)
             length, dev = length[:, 1:-1][inv], dev[:, 1:-1][inv]
             da, db = d[:, :-1], d[:, 1:]
-            low = np.where(np.abs(da - db) <= length, (da + db - length) / 2.0, np.minimum(da, db))
+            low = two_sided(da, db, length)
             short = low < goal
             if short.any():
                 r, q = np.nonzero(short)

@@ -23,6 +23,7 @@ import numpy as np
 import shapely
 from shapely import affinity
 
+from geomgen.interference.motion_bound import two_sided
 from geomgen.interference.paths import Features, Motion2D, features, interval_bound
 from geomgen.interference.tolerance import certified_goal, refine_goal, tolerance
 
@@ -203,8 +204,7 @@ class _State:
         bi, bj = self.box.get(i), self.box.get(j)
         if bi is None or bj is None:
             return -math.inf
-        moved = self.moved(i, j)
-        return (bi + bj - moved) / 2.0 if abs(bi - bj) <= moved else min(bi, bj)
+        return chain(np.array([bi, bj]), np.array([self.moved(i, j)]))
 
     def search(self, goal_of: Callable[[float], float], *, limit: int, give_up: bool = False) -> bool:
         """Raise the weakest intervals until every bound reaches goal_of(best).
@@ -320,6 +320,4 @@ def chain(b: np.ndarray, segments: np.ndarray) -> float:
     no faster than the motion bound allows from either end."""
     if len(b) < 2:
         return float(b.min()) if len(b) else -math.inf
-    ba, bb = b[:-1], b[1:]
-    low = np.where(np.abs(ba - bb) <= segments, (ba + bb - segments) / 2.0, np.minimum(ba, bb))
-    return float(low.min())
+    return float(two_sided(b[:-1], b[1:], segments).min())

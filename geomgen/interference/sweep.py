@@ -44,8 +44,7 @@ from typing import Callable
 import numpy as np
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
-from geomgen.interference.bounds import (boxes_hold, lower_bound, ring_bound, slab_corners,
-                                         world_boxes)
+from geomgen.interference.bounds import boxes_hold, lower_bound, ring_bound, world_boxes
 from geomgen.interference.motion_bound import cumulative, furthest_node
 from geomgen.interference.grid import Grid, make_bodies, make_grid
 from geomgen.interference.narrow import Body, Queries
@@ -105,13 +104,13 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     bodies = make_bodies(assembly, names)
     grid = make_grid(assembly, names, phases, bodies)
     pairs = list(assembly.pairs)
-    plan = symmetry.plan_shares(pairs, {n: b.part for n, b in bodies.items()}, grid.poses, h=grid.h, k=grid.k,
-                                cycle=assembly.cycle_deg)
+    parts = {n: b.part for n, b in bodies.items()}
+    plan = symmetry.plan_shares(pairs, parts, grid.poses, h=grid.h, k=grid.k, cycle=assembly.cycle_deg)
     own = [i for i, share in enumerate(plan) if share is None]
     # a pair of identical parts whose distance repeats (arm 1 against arm 2) is swept over
     # one period of its distance, as a gear mesh is
-    periods = symmetry.self_periods([pairs[i] for i in own], {n: b.part for n, b in bodies.items()},
-                                    grid.poses, h=grid.h, k=grid.k, cycle=assembly.cycle_deg)
+    periods = symmetry.self_periods([pairs[i] for i in own], parts, grid.poses, h=grid.h, k=grid.k,
+                                    cycle=assembly.cycle_deg)
     tasks = [replace(pairs[i], period_deg=periods[t]) if t in periods else pairs[i] for t, i in enumerate(own)]
     swept = dict(zip(own, _sweep_pairs(tasks, bodies, grid, workers=workers, progress=progress,
                                        total=len(pairs))))
@@ -149,15 +148,9 @@ def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "Grid", *
                 progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
         return done
     _FORKED = (pairs, bodies, grid)
-    # the likely dearest first, so that the workers finish together: pairs whose boxes
-    # meet at some sampling phase (a contact to walk through), then the largest meshes
-    def cost(i: int) -> tuple[bool, int, int]:
-        pr = pairs[i]
-        meet = bool((lower_bound(grid.boxes[pr.a], grid.boxes[pr.b], bodies[pr.a].rings, bodies[pr.b].rings,
-                                 grid.mats[pr.a], grid.mats[pr.b]) <= 0.0).any())
-        return (not meet, -(len(bodies[pr.a].part.vertices) + len(bodies[pr.b].part.vertices)), i)
-
-    order = sorted(range(len(pairs)), key=cost)
+    # the pairs of the largest meshes first, so that the workers finish together
+    order = sorted(range(len(pairs)), key=lambda i: (-(len(bodies[pairs[i].a].part.vertices)
+                                                       + len(bodies[pairs[i].b].part.vertices)), i))
     by_index: dict[int, PairResult] = {}
     try:
         with multiprocessing.get_context("fork").Pool(min(workers, len(pairs))) as pool:
@@ -224,6 +217,7 @@ class _Pair:
         za = self.a.rings[:, 2:4] + dz[0]
         zb = self.b.rings[:, 2:4]
         gap = np.maximum(0.0, np.maximum(za[:, None, 0] - zb[None, :, 1], zb[None, :, 0] - za[:, None, 1]))
+        self.z_gap = gap                       # (s_a, s_b) z gap of each slab pair, mm (at phase 0)
         self.z_split = bool((gap > 0.0).any())
         self.z_floor = float(gap[gap > 0.0].min()) if self.z_split else math.inf
         self.overlap_z = (gap == 0.0) if (gap == 0.0).any() else None
@@ -274,19 +268,16 @@ class _Pair:
 
     def dense_setup(self, w0: int, w1: int, within: float) -> None:
         """Prepare ``dense_bound`` over fine nodes w0..w1: the slab pairs nearer in z than
-        ``within`` (mm) count, merged into one slab per part where they are many; the rest
-        are never nearer than their z gap."""
-        dz = self.grid.poses[self.pair.a].translate[0, 2] - self.grid.poses[self.pair.b].translate[0, 2]
-        za, zb = self.a.rings[:, 2:4] + dz, self.b.rings[:, 2:4]
-        gap = np.maximum(0.0, np.maximum(za[:, None, 0] - zb[None, :, 1], zb[None, :, 0] - za[:, None, 1]))
+        ``within`` (mm) count, their rings merged into one per part where they are many;
+        the rest are never nearer than their z gap (the z offset is fixed here)."""
+        gap = self.z_gap
         keep = gap < within
         self._dense_floor = float(gap[~keep].min()) if (~keep).any() else math.inf
         ia, ib = np.flatnonzero(keep.any(axis=1)), np.flatnonzero(keep.any(axis=0))
-        ca, ra = self.a.corners[ia], self.a.rings[ia]
-        cb, rb = self.b.corners[ib], self.b.rings[ib]
+        ra, rb = self.a.rings[ia], self.b.rings[ib]
         if len(ia) * len(ib) > DENSE_SLAB_PAIRS:
-            (ca, ra), (cb, rb) = _merged_slabs(ca, ra), _merged_slabs(cb, rb)
-        self._dense_slabs = (ca, ra, cb, rb) if len(ia) and len(ib) else None
+            ra, rb = _merged_ring(ra), _merged_ring(rb)
+        self._dense_rings = (ra, rb) if len(ia) and len(ib) else None
         self._dense_range = (w0, w1)
         self._dense: np.ndarray | None = None
 
@@ -302,8 +293,8 @@ class _Pair:
             if not np.isnan(out[b0]):
                 continue
             out[b0:b1] = self._dense_floor
-            if self._dense_slabs is not None:
-                _, ra, _, rb = self._dense_slabs
+            if self._dense_rings is not None:
+                ra, rb = self._dense_rings
                 ta = self.grid.poses[self.pair.a].translate[w0 + b0:w0 + b1]
                 tb = self.grid.poses[self.pair.b].translate[w0 + b0:w0 + b1]
                 out[b0:b1] = np.minimum(ring_bound(ra, rb, ta, tb), self._dense_floor)
@@ -459,17 +450,15 @@ for the 2D walk's verdict to stand."""
 BAND_STEP_MM = 0.5
 """The band beyond a plate's faces is rounded up to a multiple of this (mm), to share models."""
 DENSE_BLOCK = 2000
-"""Fine nodes the dense box bound is computed for at once."""
+"""Fine nodes the ring bound is computed for at once."""
 DENSE_SLAB_PAIRS = 16
-"""Slab pairs (of the two parts) up to which the walk tries the box bound at every fine phase."""
+"""Slab pairs (of the two parts) up to which the ring bound at every fine phase is taken
+slab by slab; beyond, each part's rings are merged into one."""
 
 
-def _merged_slabs(corners: np.ndarray, rings: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """One slab holding all of a part's slabs: the corners (1, 8, 3) of their box, and the
-    ring (1, 4) holding their rings."""
-    box = np.array([[corners.reshape(-1, 3).min(axis=0), corners.reshape(-1, 3).max(axis=0)]])
-    ring = np.array([[rings[:, 0].min(), rings[:, 1].max(), rings[:, 2].min(), rings[:, 3].max()]])
-    return slab_corners(box), ring
+def _merged_ring(rings: np.ndarray) -> np.ndarray:
+    """The ring (1, 4) holding all of a part's slab rings (s, 4)."""
+    return np.array([[rings[:, 0].min(), rings[:, 1].max(), rings[:, 2].min(), rings[:, 3].max()]])
 
 
 def _planar(pair: PairSpec, pc: "_Pair", grid: Grid, w0: int, w1: int) -> PairResult | None:

@@ -70,11 +70,47 @@ def find_shift(rel_a: np.ndarray, rel_b: np.ndarray, *, radius: float) -> tuple[
     near = np.max(np.abs(rel_a - rel_b[0]) * scale, axis=1) <= POSE_TOL
     best: tuple[int, float] | None = None
     for s in np.flatnonzero(near)[:16]:
-        diff = np.abs(np.roll(rel_a, -int(s), axis=0) - rel_b)
-        err = float(np.max(diff[:, :3])) + radius * float(np.max(diff[:, 3:]))
+        err = _difference(rel_a, rel_b, int(s), radius)
         if err <= POSE_TOL and (best is None or err < best[1]):
             best = (int(s), err)
     return best
+
+
+def _difference(rel_a: np.ndarray, rel_b: np.ndarray, s: int, radius: float) -> float:
+    """Largest difference (mm) between rel_b (m, 5) and rel_a s nodes on (cyclically): of
+    the offset, plus of the turn at ``radius``."""
+    diff = np.abs(np.roll(rel_a, -s, axis=0) - rel_b)
+    return float(np.max(diff[:, :3])) + radius * float(np.max(diff[:, 3:]))
+
+
+def _cycle_nodes(poses: dict[str, Poses], *, h: float, k: int, cycle: float) -> int | None:
+    """Fine nodes in one cycle, when the cycle is a whole number of sampling steps (k fine
+    steps of h deg) and the poses cover it; else None (nothing can be shifted round)."""
+    m = int(round(cycle / h))
+    n = min(len(p.rotate_z) for p in poses.values()) if poses else 0
+    if m < 1 or m % k or abs(m * h - cycle) > 1e-9 * max(1.0, cycle) or n < m + 1:
+        return None
+    return m
+
+
+class _Meshes:
+    """Each mesh's digest and radius about its axis, computed once (parts that share a mesh
+    share its vertex array)."""
+
+    def __init__(self, parts: dict[str, Part]) -> None:
+        self.parts = parts
+        self._keys: dict[int, bytes] = {}
+
+    def key(self, name: str) -> bytes:
+        v = self.parts[name].vertices
+        if id(v) not in self._keys:
+            self._keys[id(v)] = mesh_key(self.parts[name])
+        return self._keys[id(v)]
+
+    def radius(self, name: str) -> float:
+        """The largest distance (mm) of a vertex of part ``name`` from its z axis."""
+        v = self.parts[name].vertices
+        return float(np.max(np.hypot(v[:, 0], v[:, 1]))) if len(v) else 0.0
 
 
 def wrap_phase(phase: float, start: float, cycle: float) -> float:
@@ -111,7 +147,8 @@ def shifted(r: PairResult, *, a: str, b: str, shift: Shift, start: float, cycle:
     samples = None
     if r.samples is not None:
         ph, d = r.samples
-        moved = np.array([back(float(p)) for p in ph])
+        moved = start + np.mod(np.asarray(ph) - shift.deg - start, cycle)
+        moved[np.isclose(moved, start + cycle, rtol=0.0, atol=1e-9)] = start
         order = np.argsort(moved, kind="stable")
         samples = (moved[order], d[order])
     certified = None if r.certified_min_mm is None else max(0.0, r.certified_min_mm - shift.error_mm)
@@ -148,22 +185,11 @@ def plan_shares(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *,
     motion does not repeat after a cycle.
     """
     out: list[tuple[int, Shift] | None] = [None] * len(pairs)
-    m = int(round(cycle / h))
-    n = min(len(p.rotate_z) for p in poses.values()) if poses else 0
-    if m < 1 or m % k or abs(m * h - cycle) > 1e-9 * max(1.0, cycle) or n < m + 1:
+    m = _cycle_nodes(poses, h=h, k=k, cycle=cycle)
+    if m is None:
         return out
-    keys: dict[int, bytes] = {}
-
-    def key(name: str) -> bytes:
-        v = parts[name].vertices
-        if id(v) not in keys:
-            keys[id(v)] = mesh_key(parts[name])
-        return keys[id(v)]
-
-    def radius(name: str) -> float:
-        v = parts[name].vertices
-        return float(np.max(np.hypot(v[:, 0], v[:, 1]))) if len(v) else 0.0
-
+    meshes = _Meshes(parts)
+    key, radius = meshes.key, meshes.radius
     coarse = {name: Poses(p.translate[: m + 1: k], p.rotate_z[: m + 1: k]) for name, p in poses.items()}
     rels: dict[tuple[str, str], tuple[np.ndarray, np.ndarray] | None] = {}
 
@@ -186,8 +212,7 @@ def plan_shares(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *,
     def confirm(j: int, a: str, b: str, s: int) -> float | None:
         """The difference (mm) of pair j's fine motion s sampling steps on and (a, b)'s."""
         mine, theirs = relative_motion(poses[a], poses[b])[:m], fine_rel(pairs[j].a, pairs[j].b)
-        diff = np.abs(np.roll(theirs, -s * k, axis=0) - mine)
-        err = float(np.max(diff[:, :3])) + radius(a) * float(np.max(diff[:, 3:]))
+        err = _difference(theirs, mine, s * k, radius(a))
         return err if err <= POSE_TOL else None
 
     reps: dict[tuple, list[int]] = {}
@@ -229,37 +254,27 @@ def self_periods(pairs: list, parts: dict[str, Part], poses: dict[str, Poses], *
     and pairs with a period already, are left as they are.
     """
     out: dict[int, float] = {}
-    m = int(round(cycle / h))
-    n = min(len(p.rotate_z) for p in poses.values()) if poses else 0
-    if m < 1 or m % k or abs(m * h - cycle) > 1e-9 * max(1.0, cycle) or n < m + 1:
+    m = _cycle_nodes(poses, h=h, k=k, cycle=cycle)
+    if m is None:
         return out
-    keys: dict[int, bytes] = {}
-
-    def key(name: str) -> bytes:
-        v = parts[name].vertices
-        if id(v) not in keys:
-            keys[id(v)] = mesh_key(parts[name])
-        return keys[id(v)]
-
+    meshes = _Meshes(parts)
     for i, pr in enumerate(pairs):
         if pr.window_deg is not None or pr.period_deg or len(parts[pr.a].vertices) != len(parts[pr.b].vertices):
             continue
-        if key(pr.a) != key(pr.b):
+        if meshes.key(pr.a) != meshes.key(pr.b):
             continue
         ab = Poses(poses[pr.a].translate[: m + 1: k], poses[pr.a].rotate_z[: m + 1: k])
         ba = Poses(poses[pr.b].translate[: m + 1: k], poses[pr.b].rotate_z[: m + 1: k])
         r_ab, r_ba = relative_motion(ab, ba), relative_motion(ba, ab)
         if not np.allclose(r_ab[-1], r_ab[0], rtol=0.0, atol=POSE_TOL):
             continue
-        v = parts[pr.a].vertices
-        radius = float(np.max(np.hypot(v[:, 0], v[:, 1]))) if len(v) else 0.0
+        radius = meshes.radius(pr.a)
         found = find_shift(r_ab[:-1], r_ba[:-1], radius=radius)
         if found is None or found[0] == 0:
             continue
         fine_ab = relative_motion(poses[pr.a], poses[pr.b])[:m]
         fine_ba = relative_motion(poses[pr.b], poses[pr.a])[:m]
-        diff = np.abs(np.roll(fine_ab, -found[0] * k, axis=0) - fine_ba)
-        if float(np.max(diff[:, :3])) + radius * float(np.max(diff[:, 3:])) <= POSE_TOL:
+        if _difference(fine_ab, fine_ba, found[0] * k, radius) <= POSE_TOL:
             s = found[0] * k * h
             out[i] = min(s, cycle - s)       # d(p) = d(p + s) = d(p - s): both are periods
     return out
