@@ -25,7 +25,7 @@ from shapely import affinity
 
 from geomgen.interference.motion_bound import two_sided
 from geomgen.interference.paths import Features, Motion2D, features, interval_bound
-from geomgen.interference.tolerance import certified_goal, refine_goal, tolerance
+from geomgen.interference.tolerance import ABS_TOL_MM, REL_TOL, certified_goal, refine_goal, tolerance
 
 SAMPLE_MM = 0.15
 """The paths are sampled so that no point moves further than this between samples (mm)."""
@@ -295,7 +295,9 @@ class _State:
             self.lowest[(i, j)] = (float(ib.f[t]), int(ib.nodes[t]))
             if ib.f[t] < self.best:
                 self.best, self.node = float(ib.f[t]), int(ib.nodes[t])
-        ok = ib.f <= ib.reliable
+        # for the clearance plot: the phases where f is the distance, or within the certified
+        # tolerance of it (the distance lies between ``reliable`` and f)
+        ok = np.isfinite(ib.f) & (ib.f - np.minimum(ib.f, ib.reliable) <= np.maximum(ABS_TOL_MM, REL_TOL * ib.f))
         step = max(1, len(ib.nodes) // 8)
         self.samples += [(int(ib.nodes[q]), float(ib.f[q])) for q in range(0, len(ib.nodes), step) if ok[q]]
         return ib.bound
