@@ -1,4 +1,4 @@
-"""The geomgen command line: generate, check, templates, new.
+"""The geomgen command line: generate, check, explore, templates, new.
 
 Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written;
 3 internal error (a bug in geomgen), nothing written; 4 the output cannot be written (no
@@ -146,6 +146,8 @@ def _parser() -> argparse.ArgumentParser:
     n = sub.add_parser("new", help="print a template to start from",
                        description="Print a bundled template; redirect it to a file and edit it.")
     n.add_argument("name", metavar="NAME", help="template name (see 'geomgen templates')")
+    from geomgen.explore.command import add_parser
+    add_parser(sub)
     return ap
 
 
@@ -164,6 +166,9 @@ def main(argv: list[str] | None = None) -> int:
             return EXIT_INVALID
         sys.stdout.write(found[args.name].read_text(encoding="utf-8"))
         return EXIT_OK
+    if args.command == "explore":
+        from geomgen.explore import command
+        return command.main(args)
 
     from geomgen.pipeline import run
     from geomgen.timings import Timings

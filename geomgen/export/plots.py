@@ -19,6 +19,13 @@ from geomgen.profiles.contour import discretize  # noqa: E402
 _PNG_META = {"Software": None}
 
 
+def save_png(fig: Figure, path: Path, *, dpi: int) -> None:
+    """Save ``fig`` as a PNG with no timestamp or software tag, and close it."""
+    with writing(path):
+        fig.savefig(path, dpi=dpi, metadata=_PNG_META, format="png")
+    plt.close(fig)
+
+
 def _placed_outline(assembly: Assembly, name: str, tol: float) -> np.ndarray:
     part = next(p for p in assembly.parts if p.name == name)
     assert part.profile is not None, name

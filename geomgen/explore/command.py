@@ -1,0 +1,127 @@
+"""``geomgen explore STUDY.toml``: the command line of a study (its options, progress and exit)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+EXIT_OK, EXIT_NONE_FEASIBLE, EXIT_INVALID, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
+
+
+def add_parser(sub: Any) -> None:
+    """Add the ``explore`` command to the CLI's subparsers."""
+    e = sub.add_parser(
+        "explore", help="search a design space for designs that work",
+        description="Run a study: vary keys of a parameter file, judge every candidate as 'check' does "
+                    "(with the certified sweep), and write results.csv, results.parquet, best/*.toml, "
+                    "pareto.png and study.md. Exit 0 when a feasible design is found, 1 when none is, "
+                    "2 for a bad study file, 4 when the output cannot be written.")
+    e.add_argument("study", type=Path, metavar="STUDY.toml", help="study file")
+    e.add_argument("--out", type=Path, metavar="DIR", help="output folder (default out/studies/<file stem>)")
+    e.add_argument("--workers", type=_positive, metavar="N", default=None,
+                   help="worker processes (default: every core this process may use)")
+    e.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="run on a Dask cluster: tcp://host:port or tls://host:port (Dask's TLS settings "
+                        "apply), or 'local' to start one with --workers processes on 127.0.0.1")
+    e.add_argument("--budget", type=_positive, metavar="N", default=None, help="candidates (default: the file's)")
+    e.add_argument("--seed", type=_whole, metavar="N", default=None, help="seed (default: the file's)")
+    e.add_argument("--resume", action="store_true", help="go on with the study already in the output folder")
+    e.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
+
+
+def _whole(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+
+
+def _positive(text: str) -> int:
+    value = _whole(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value} is out of range; allowed: a whole number >= 1")
+    return value
+
+
+class Bar:
+    """A progress bar on stderr, only on a terminal and without --quiet."""
+
+    def __init__(self, enabled: bool, name: str) -> None:
+        self.enabled = enabled and sys.stderr.isatty()
+        self.name = name
+        self.width = 0
+
+    def __call__(self, done: int, total: int, feasible: int) -> None:
+        if not self.enabled:
+            return
+        n = 30
+        filled = n * done // max(total, 1)
+        text = f"explore {self.name} [{'#' * filled}{'-' * (n - filled)}] {done}/{total}, {feasible} feasible"
+        sys.stderr.write("\r" + text.ljust(self.width))
+        sys.stderr.flush()
+        self.width = len(text)
+
+    def done(self) -> None:
+        if self.enabled and self.width:
+            sys.stderr.write("\r" + " " * self.width + "\r")
+            sys.stderr.flush()
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run ``geomgen explore``; returns the exit status."""
+    from geomgen.explore.loop import run_study
+    from geomgen.explore.store import Busy
+    from geomgen.explore.study import load_study
+    from geomgen.export.oserrors import WRITE_ERRNOS, WriteError
+    from geomgen.export.study import write_outputs
+    from geomgen.params import ParamError
+    from geomgen.pipeline import sweep_workers
+    try:
+        study = load_study(args.study, budget=args.budget, seed=args.seed)
+    except ParamError as exc:
+        print(f"geomgen: error: {exc} (nothing was written)", file=sys.stderr)
+        return EXIT_INVALID
+    out = args.out if args.out is not None else Path("out") / "studies" / args.study.stem
+    if args.out is None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    elif not out.resolve().parent.is_dir():
+        print(f"geomgen: error: cannot write {out}: its parent folder does not exist (nothing was written)",
+              file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    bar = Bar(not args.quiet, study.name)
+    try:
+        outcome = run_study(study, out, workers=args.workers or sweep_workers(), scheduler=args.scheduler,
+                            resume=args.resume, progress=bar)
+        bar.done()
+        best = write_outputs(study, outcome.rows, out)
+    except ParamError as exc:
+        bar.done()
+        print(f"geomgen: error: {exc} (nothing was changed)", file=sys.stderr)
+        return EXIT_INVALID
+    except Busy as exc:
+        bar.done()
+        print(f"geomgen: error: {exc}; wait for it or give another --out (nothing was changed)", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    except WriteError as exc:
+        bar.done()
+        print(f"geomgen: error: {exc} (the finished candidates are kept; --resume goes on)", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    except OSError as exc:
+        bar.done()
+        if exc.errno not in WRITE_ERRNOS:
+            raise
+        print(f"geomgen: error: cannot write {exc.filename or out}: {exc.strerror} (the finished candidates "
+              "are kept; --resume goes on)", file=sys.stderr)
+        return EXIT_ENVIRONMENT
+    except KeyboardInterrupt:
+        bar.done()
+        print(f"geomgen: interrupted; the finished candidates are kept in {out} (--resume goes on)",
+              file=sys.stderr)
+        return 130
+    if not args.quiet:
+        n = len(outcome.rows) - 1
+        where = f"; best designs in {out / 'best'}" if best else ""
+        print(f"{study.name}: {outcome.feasible} of {n} candidates feasible{where} (see {out / 'study.md'})")
+    return EXIT_OK if outcome.feasible else EXIT_NONE_FEASIBLE
