@@ -327,18 +327,11 @@ def cluster():
         yield c
 
 
-def test_a_local_cluster_gives_the_same_rows(reference, cluster, tmp_path):
-    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
-    study = _study(tmp_path)
-    out = tmp_path / "out"
-    r = _cli("explore", study, "--out", out, "--scheduler", cluster.scheduler_address)
-    assert r.returncode == 0, r.stderr
-    assert _rows(out) == _rows(reference)
-    assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
-
-
-def test_a_killed_dask_worker_loses_no_candidate(reference, cluster, tmp_path):
+def test_a_local_cluster_gives_the_pools_rows_with_a_worker_killed(reference, cluster, tmp_path):
+    """The study on a 2-worker LocalCluster, one worker killed mid-run: the nanny starts a new
+    one, the scheduler reruns its task, and the rows are the process pool's, byte for byte."""
     from distributed import Client
+    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
     study = _study(tmp_path)
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "geomgen", "explore", str(study), "--out", str(out),
@@ -346,8 +339,11 @@ def test_a_killed_dask_worker_loses_no_candidate(reference, cluster, tmp_path):
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _wait_rows(out, 2, proc)
     with Client(cluster.scheduler_address) as client:
-        pids = client.run(os.getpid)
-        os.kill(sorted(pids.values())[0], signal.SIGKILL)
+        busy = client.processing()                      # worker address -> the keys it runs
+        victim = next((w for w, keys in sorted(busy.items()) if keys), sorted(busy)[0])
+        pid = client.run(os.getpid, workers=[victim])[victim]
+        os.kill(pid, signal.SIGKILL)
     _, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
     assert _rows(out) == _rows(reference)
+    assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()

@@ -41,6 +41,13 @@ def lost_row(study: Study, cid: int, values: dict[str, Any], why: str) -> dict[s
             "error": why}
 
 
+def one_thread() -> None:
+    """Keep a worker to one core: its BLAS and OpenMP pools to one thread (a pool has one
+    worker per core; more threads would only contend for them)."""
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(1)
+
+
 class PoolRunner:
     """A pool of ``workers`` forked processes on this machine."""
 
@@ -50,9 +57,10 @@ class PoolRunner:
 
     def _executor(self) -> ProcessPoolExecutor:
         if self.pool is None:
+            import geomgen.interference.sweep  # noqa: F401  (imported once here, not in every worker)
             methods = multiprocessing.get_all_start_methods()
             ctx = multiprocessing.get_context("fork" if "fork" in methods else None)
-            self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            self.pool = ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx, initializer=one_thread)
         return self.pool
 
     def run(self, study: Study, tasks: list[Task], on_row: OnRow) -> None:
