@@ -29,6 +29,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/stages.py
 	$(BIN)/python benchmarks/sweep.py
+	$(BIN)/python benchmarks/explore.py
 
 clean:
 	rm -rf $(VENV) out/*/ *.egg-info

@@ -20,7 +20,7 @@ from geomgen.explore import keypaths
 from geomgen.explore.evaluate import measure
 from geomgen.explore.ranking import dominated, fronts
 from geomgen.explore.samplers import grid, grid_levels, sobol
-from geomgen.explore.study import Constraint, Variable, load_study
+from geomgen.explore.study import Constraint, Variable
 from geomgen.explore.tomledit import set_values
 from geomgen.params import parse_params
 
@@ -347,3 +347,29 @@ def test_a_local_cluster_gives_the_pools_rows_with_a_worker_killed(reference, cl
     assert proc.returncode == 0, err
     assert _rows(out) == _rows(reference)
     assert (out / "results.csv").read_bytes() == (reference / "results.csv").read_bytes()
+
+
+def test_a_candidate_past_its_time_limit_is_recorded(tmp_path):
+    seedmeter = (ROOT / "templates" / "seedmeter.toml").read_text()
+    (tmp_path / "seedmeter.toml").write_text(seedmeter)
+    study = tmp_path / "slow.toml"
+    study.write_text('base = "seedmeter.toml"\nsampler = "grid"\nbudget = 1\ntime_limit = 1\n'
+                     '[vary]\n"needles.stagger" = { values = [5.0] }\n')
+    out = tmp_path / "out"
+    assert main(["explore", str(study), "--out", str(out), "--workers", "1", "-q"]) == 1
+    row = json.loads(_rows(out)[1])
+    assert row["stage"] == "time limit" and "time limit of 1 s" in row["error"] and not row["feasible"]
+    assert "time limit,over the time limit of 1 s" in (out / "results.csv").read_text()
+
+
+def test_a_folder_of_other_files_and_a_bad_address_are_refused(tmp_path, capsys):
+    study = _study(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "report.json").write_text("{}")
+    assert main(["explore", str(study), "--out", str(out), "-q"]) == 2
+    assert "not a study's" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == ["report.json"]
+    with pytest.raises(SystemExit) as exc:
+        main(["explore", str(study), "--scheduler", "127.0.0.1:8786"])
+    assert exc.value.code == 2 and "tcp://host:port" in capsys.readouterr().err

@@ -22,13 +22,20 @@ def add_parser(sub: Any) -> None:
     e.add_argument("--out", type=Path, metavar="DIR", help="output folder (default out/studies/<file stem>)")
     e.add_argument("--workers", type=_positive, metavar="N", default=None,
                    help="worker processes (default: every core this process may use)")
-    e.add_argument("--scheduler", metavar="ADDRESS", default=None,
+    e.add_argument("--scheduler", type=_address, metavar="ADDRESS", default=None,
                    help="run on a Dask cluster: tcp://host:port or tls://host:port (Dask's TLS settings "
                         "apply), or 'local' to start one with --workers processes on 127.0.0.1")
     e.add_argument("--budget", type=_positive, metavar="N", default=None, help="candidates (default: the file's)")
     e.add_argument("--seed", type=_whole, metavar="N", default=None, help="seed (default: the file's)")
     e.add_argument("--resume", action="store_true", help="go on with the study already in the output folder")
     e.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no summary")
+
+
+def _address(text: str) -> str:
+    if text == "local" or (text.startswith(("tcp://", "tls://")) and ":" in text[6:]):
+        return text
+    raise argparse.ArgumentTypeError(f"not a scheduler address: {text!r}; allowed: tcp://host:port, "
+                                     "tls://host:port or local")
 
 
 def _whole(text: str) -> int:
@@ -70,8 +77,20 @@ class Bar:
 
 
 def main(args: argparse.Namespace) -> int:
-    """Run ``geomgen explore``; returns the exit status."""
+    """Run ``geomgen explore``; returns the exit status (3 with a traceback for a bug)."""
+    import traceback
+    try:
+        return _main(args)
+    except Exception:               # not 1: that status means no feasible design
+        traceback.print_exc()
+        print("geomgen: internal error (a bug in geomgen, not in your study); the finished candidates are kept",
+              file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+def _main(args: argparse.Namespace) -> int:
     from geomgen.explore.loop import run_study
+    from geomgen.explore.runners import Unreachable
     from geomgen.explore.store import Busy
     from geomgen.explore.study import load_study
     from geomgen.export.oserrors import WRITE_ERRNOS, WriteError
@@ -100,6 +119,10 @@ def main(args: argparse.Namespace) -> int:
         bar.done()
         print(f"geomgen: error: {exc} (nothing was changed)", file=sys.stderr)
         return EXIT_INVALID
+    except Unreachable as exc:
+        bar.done()
+        print(f"geomgen: error: {exc} (the finished candidates are kept; --resume goes on)", file=sys.stderr)
+        return EXIT_ENVIRONMENT
     except Busy as exc:
         bar.done()
         print(f"geomgen: error: {exc}; wait for it or give another --out (nothing was changed)", file=sys.stderr)

@@ -17,7 +17,7 @@ from pydantic import ValidationError
 
 from geomgen.explore import keypaths
 from geomgen.explore.study import Constraint, Study
-from geomgen.params import ParamError, schemas
+from geomgen.params import ParamError, Params, schemas
 
 STAGES = ("validation", "build", "constraints", "sweep", "time limit", "internal")
 """What settled a candidate: its parameters were refused, its build failed, a constraint known
@@ -76,7 +76,7 @@ def _judge(study: Study, values: dict[str, Any], row: dict[str, Any], check_time
     from geomgen.pipeline import build
     schema = schemas()[study.mechanism]
     try:
-        params = schema.model_validate(keypaths.with_values(study.base, values))
+        params: Params = schema.model_validate(keypaths.with_values(study.base, values))  # type: ignore[assignment]
     except ValidationError as exc:
         from geomgen.params.loader import _explain
         raise _explain(exc, schema, study.base, "candidate") from None

@@ -13,8 +13,13 @@ from typing import Any, Callable
 
 from geomgen.explore.runners import DaskRunner, PoolRunner, Runner
 from geomgen.explore.samplers import make_sampler
-from geomgen.explore.store import STORE, Store, lock, unlock
+from geomgen.explore.store import LOCK, STORE, Store, lock, unlock
 from geomgen.explore.study import Study
+from geomgen.params import ParamError
+
+OUTPUTS = frozenset({STORE, f"{STORE}-journal", LOCK, "results.csv", "results.parquet", "best",
+                     "pareto.png", "study.md"})
+"""What a study writes into its folder (a folder holding anything else is not a study's)."""
 
 Progress = Callable[[int, int, int], None]
 """progress(finished, total, feasible) after each finished candidate."""
@@ -53,6 +58,10 @@ def run_study(study: Study, out_dir: Path, *, workers: int, scheduler: str | Non
         ValueError: the sampler cannot use the budget (a grid too small for its values).
     """
     sampler = make_sampler(study)            # before the folder is touched: it may refuse the budget
+    if out_dir.is_dir() and not (out_dir / STORE).exists() and any(
+            p.name not in OUTPUTS for p in out_dir.iterdir()):
+        raise ParamError(f"{out_dir} holds files that are not a study's; give an empty or new --out",
+                         key="--out")
     out_dir.mkdir(exist_ok=True)
     fd = lock(out_dir)
     try:

@@ -34,6 +34,10 @@ class Runner(Protocol):
         ...
 
 
+class Unreachable(Exception):
+    """The Dask scheduler cannot be reached (or its cluster not started)."""
+
+
 def lost_row(study: Study, cid: int, values: dict[str, Any], why: str) -> dict[str, Any]:
     """The row of a candidate whose worker died every time it ran."""
     return {"id": cid, "values": values, "columns": {}, "objectives": [None] * len(study.objectives),
@@ -108,12 +112,17 @@ class DaskRunner:
     def __init__(self, address: str, workers: int) -> None:
         from distributed import Client, LocalCluster
         self.cluster = None
-        if address == "local":
-            self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                        host="127.0.0.1", dashboard_address=None)
-            self.client = Client(self.cluster)
-        else:
-            self.client = Client(address, security=None)    # None: Dask's configured security (TLS)
+        try:
+            if address == "local":
+                self.cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                            host="127.0.0.1", dashboard_address=None)
+                self.client = Client(self.cluster)
+            else:
+                self.client = Client(address, security=None)    # None: Dask's configured security (TLS)
+        except (OSError, TimeoutError) as exc:
+            if self.cluster is not None:
+                self.cluster.close()
+            raise Unreachable(f"cannot reach the Dask scheduler at {address}: {exc}") from None
 
     def run(self, study: Study, tasks: list[Task], on_row: OnRow) -> None:
         """Judge every task on the cluster; the scheduler reruns the tasks of a worker that dies."""

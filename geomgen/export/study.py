@@ -163,7 +163,8 @@ def write_pareto(study: Study, rows: dict[int, dict[str, Any]], path: Path) -> N
     ax.set_ylabel(ylabel + (f" ({objs[1].sense})" if len(objs) >= 2 else f" ({objs[0].sense})" if objs else ""))
     ax.set_title(f"Study {study.name}: {sum(r['feasible'] for r in cands)} of {len(cands)} feasible")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="best")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     save_png(fig, path, dpi=100)
 
