@@ -113,9 +113,9 @@ def test_a_killed_run_leaves_the_previous_output_intact(tmp_path):
     assert first.returncode == 1
     _consistent(out)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
-    # a fine sweep of the seed meter into the same folder, killed while it works
+    # the seed meter into the same folder, killed while it writes its files (seconds of work)
     slow = subprocess.Popen([sys.executable, str(ROOT / "cli.py"), "generate", str(TEMPLATES / "seedmeter.toml"),
-                             "--out", str(out), "--step", "0.2", "-q"], env=env,
+                             "--out", str(out), "--step", "5", "-q"], env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 60
     while time.time() < deadline and not any(p.name.startswith(".o.tmp-") for p in tmp_path.iterdir()):

@@ -46,16 +46,17 @@ def test_new_prints_a_template_that_validates(tmp_path):
     assert r.returncode == 0
     assert r.stdout == (TEMPLATES / "seedmeter.toml").read_text()
     (tmp_path / "mine.toml").write_text(clear_seedmeter(r.stdout))
-    g = geomgen("generate", str(tmp_path / "mine.toml"), "--out", str(tmp_path / "o"), "--formats", "dxf")
+    g = geomgen("generate", str(tmp_path / "mine.toml"), "--out", str(tmp_path / "o"), "--formats", "usd",
+                "--step", "5")
     assert g.returncode == 0, g.stderr
-    assert sorted(p.name for p in (tmp_path / "o" / "dxf").iterdir())[0] == "left__carrier_plate.dxf"
-    assert not (tmp_path / "o" / "stl").exists()
+    assert (tmp_path / "o" / "seedmeter.usda").is_file()
+    assert not (tmp_path / "o" / "stl").exists() and not (tmp_path / "o" / "dxf").exists()
     assert geomgen("new", "tractor").returncode == 2
 
 
 def test_generate_default_out_folder(tmp_path):
     (tmp_path / "seedmeter.toml").write_text((TEMPLATES / "seedmeter.toml").read_text())
-    r = geomgen("generate", "seedmeter.toml", cwd=tmp_path)
+    r = geomgen("generate", "seedmeter.toml", "--formats", "stl", "--step", "5", cwd=tmp_path)
     # the published needle rows collide between neighbouring manifolds: exit 1, files written
     assert r.returncode == 1, r.stderr
     assert "point at each other" in r.stderr

@@ -199,7 +199,7 @@ def test_none_feasible_is_exit_1_and_shows_how_close(tmp_path):
     out = tmp_path / "out"
     assert main(["explore", str(study), "--out", str(out), "--workers", "1", "-q"]) == 1
     md = (out / "study.md").read_text()
-    assert "0 of 4 candidates are feasible" in md and "How close it gets" in md
+    assert "Feasible: 0 of 4 candidates." in md and "How close it gets" in md
     assert "4 were settled before the sweep" in md
     assert list((out / "best").iterdir()) == []
 
@@ -221,7 +221,7 @@ def test_outputs_and_best_designs_pass_check(reference, tmp_path):
     best = sorted((reference / "best").glob("*.toml"))
     assert 0 < len(best) <= sum(feasible) < 8          # some feasible, some not
     md = (reference / "study.md").read_text()
-    assert f"**{sum(feasible)} of 8 candidates are feasible.**" in md and "| base |" in md
+    assert f"**Feasible: {sum(feasible)} of 8 candidates.**" in md and "| base |" in md
     assert (reference / "pareto.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     for f in best:
         text = f.read_text()

@@ -77,7 +77,7 @@ def write_study_md(study: Study, rows: dict[int, dict[str, Any]], best: list[dic
              "`geomgen check` judges it, with the certified interference sweep.", "",
              "## Searched", "", *_searched(study), "",
              "## Outcome", "",
-             f"**{feasible} of {len(cands)} candidates are feasible.**", "",
+             f"**Feasible: {feasible} of {len(cands)} candidates.**", "",
              f"- {settled} were settled before the sweep: {stages['validation']} refused by the parameter "
              f"checks, {stages['build']} could not be built, {stages['constraints']} failed a constraint "
              "known from the kinematics;",
