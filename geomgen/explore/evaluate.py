@@ -2,7 +2,10 @@
 
 The order makes the cheap verdicts first: validate the parameters, build the mechanism and
 its metrics, check the constraints that need no sweep, and only if they all hold, sweep.
-A design that collides is never feasible (``check`` would exit 1 on it).
+A design that collides is never feasible (``check`` would exit 1 on it).  Every constraint
+is checked again on the full report after the sweep: a mechanism's ``after_sweep`` may
+complete a metric (the planter's goal 6), and only ever makes it stricter, so a cheap
+constraint that fails before the sweep could not hold after it.
 """
 
 from __future__ import annotations
@@ -109,7 +112,11 @@ def _fill(study: Study, data: dict[str, Any], row: dict[str, Any], constraints: 
     """Put the constraint and objective values of ``data`` in ``row``; returns the total violation."""
     total = 0.0
     for c in constraints:
-        value, violation = measure(c, data)
+        try:
+            value, violation = measure(c, data)
+        except KeyError:                # the base design has the key, this one does not
+            value, violation = None, 1.0
+            row["error"] = f"key '{c.key}' is not in this design's report.json"
         row["columns"][c.key] = value
         total += violation
     for i, o in enumerate(study.objectives):

@@ -67,8 +67,9 @@ class Variable:
         if self.values:
             return self.values[min(int(u * len(self.values)), len(self.values) - 1)]
         assert self.lo is not None and self.hi is not None
-        x = self.lo + u * (self.hi - self.lo)
-        return int(round(x)) if self.integer else self.snap(x)
+        if self.integer:                # each whole number an equal share of [0, 1)
+            return int(min(math.floor(self.lo + u * (self.hi - self.lo + 1.0)), self.hi))
+        return self.snap(self.lo + u * (self.hi - self.lo))
 
     def describe(self) -> str:
         """The range or choices in words."""
