@@ -22,7 +22,7 @@ OUTPUTS = frozenset({STORE, f"{STORE}-journal", LOCK, "results.csv", "results.pa
 """What a study writes into its folder (a folder holding anything else is not a study's)."""
 
 Progress = Callable[[int, int, int], None]
-"""progress(finished, total, feasible) after each finished candidate."""
+"""progress(finished, total, feasible) after each finished candidate (the base design not counted)."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +79,7 @@ def _loop(study: Study, sampler: Any, store: Store, *, workers: int, scheduler: 
           progress: Progress) -> dict[int, dict[str, Any]]:
     rows = store.rows()
     by_values = {_same(r["values"]): r for i, r in sorted(rows.items()) if i > 0}
-    total = study.budget + 1
+    total = study.budget
     runner: Runner | None = None
     state = {"feasible": sum(1 for i, r in rows.items() if i > 0 and r["feasible"])}
 
@@ -89,7 +89,7 @@ def _loop(study: Study, sampler: Any, store: Store, *, workers: int, scheduler: 
         if row["id"] > 0:
             by_values.setdefault(_same(row["values"]), row)
             state["feasible"] += bool(row["feasible"])
-        progress(len(rows), total, state["feasible"])
+        progress(sum(1 for i in rows if i > 0), total, state["feasible"])
 
     try:
         next_id = 1
@@ -111,8 +111,8 @@ def _loop(study: Study, sampler: Any, store: Store, *, workers: int, scheduler: 
                 runner.run(study, _spread(todo), finish)
                 todo = []
             sampler.tell([rows[cid] for cid in ids])
-        total = len(rows)
-        progress(len(rows), total, state["feasible"])
+        total = sum(1 for i in rows if i > 0)           # a grid may hold fewer than the budget
+        progress(total, total, state["feasible"])
     finally:
         if runner is not None:
             runner.close()
