@@ -27,7 +27,7 @@ import hashlib
 import json
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -217,7 +217,6 @@ def _with_digest(study: Study) -> Study:
                        "objectives": [vars(o) for o in study.objectives],
                        "time_limit": study.time_limit_s, "population": study.population},
                       sort_keys=True, default=list)
-    from dataclasses import replace
     return replace(study, digest=hashlib.sha256(text.encode()).hexdigest())
 
 

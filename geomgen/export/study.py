@@ -13,7 +13,7 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-from geomgen.explore.ranking import best_rows, closest_rows, front_rows, signed
+from geomgen.explore.ranking import best_rows, closest_rows, front_rows
 from geomgen.explore.study import Study
 from geomgen.explore.tomledit import set_values
 from geomgen.export.oserrors import write_bytes, write_text, writing
@@ -178,8 +178,8 @@ def write_outputs(study: Study, rows: dict[int, dict[str, Any]], out_dir: Path) 
     tmp = out_dir / ".pareto.png.tmp.png"
     write_pareto(study, rows, tmp)
     os.replace(tmp, out_dir / "pareto.png")
-    write_study_md(study, rows, chosen, closest_rows(rows, 5), out_dir / "study.md")
+    tmp = out_dir / ".study.md.tmp"
+    write_study_md(study, rows, chosen, closest_rows(rows, 5), tmp)
+    os.replace(tmp, out_dir / "study.md")
     return chosen
 
-
-__all__ = ["signed", "table", "write_csv", "write_parquet", "write_best", "write_pareto", "write_outputs"]
