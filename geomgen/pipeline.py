@@ -10,6 +10,7 @@ from typing import Callable
 
 from geomgen.export import folder
 from geomgen.export.dxf import write_dxf
+from geomgen.export.html import write_report_html
 import numpy as np
 
 from geomgen.export.plots import plot_clearances
@@ -25,7 +26,7 @@ from geomgen.export.workshop import (step_solids, write_assembly_step, write_bom
 from geomgen.manufacturing.bom import bom_rows
 from geomgen.manufacturing.plan import Workshop, manufacturing_section, plan_workshop, unrouted_warnings
 from geomgen.mechanisms import registry
-from geomgen.mechanisms.assembly import Assembly
+from geomgen.mechanisms.assembly import Assembly, part_windows
 from geomgen.params import ParamError, Params, load_params
 from geomgen.profiles.kerf import KerfError, kerf_offset
 from geomgen.timings import Timings
@@ -221,7 +222,8 @@ def _usd_options(assembly: Assembly, params: Params, results: list[PairResult]) 
             index = int(np.argmin(np.abs(frames - r.phase_deg)))
             markers.append({"name": f"{r.a} x {r.b}", "point": r.point, "phase_deg": r.phase_deg,
                             "index": index})
-    return {"phases_deg": frames, "period_s": period, "colliding": colliding, "markers": markers}
+    return {"phases_deg": frames, "period_s": period, "colliding": colliding, "markers": markers,
+            "windows": part_windows(assembly)}
 
 
 Record = Callable[[str, str, str], None]
@@ -296,7 +298,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
 def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...], source: str,
                   progress: Progress, results: list[PairResult], phases: np.ndarray, workshop: Workshop,
                   files: list[dict[str, str]], record: Record, step_rows: list[dict], tm: Timings) -> dict:
-    """The plots, bom.csv (generate), report.md and report.json; returns the report data."""
+    """The plots, bom.csv (generate), report.md, report.html and report.json; returns the report data."""
     tol = params.output.tolerance
     images = []
     progress("plots")
@@ -325,6 +327,9 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
             record("bom.csv", "bom", "")
     write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
+    progress("report.html")
+    write_report_html(assembly, tmp, interference=data["interference"], view=_usd_options(assembly, params, results))
+    record("report.html", "report", "")
     data["files"] = files
     write_report_json(data, tmp / "report.json")
     return data

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 from pxr import Gf, Tf, Usd, UsdGeom, UsdValidation, Vt
 
+from geomgen.export.gltf import visible
 from geomgen.export.oserrors import from_message, quiet
 
 from geomgen.mechanisms.assembly import Assembly
@@ -35,7 +36,8 @@ def prim_path(root: str, part_name: str) -> str:
 
 def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None = None,
                 period_s: float = 1.0, colliding: dict[str, tuple[float, float, float]] | None = None,
-                markers: list[dict] | None = None) -> Usd.Stage:
+                markers: list[dict] | None = None,
+                windows: dict[str, tuple[float, float]] | None = None) -> Usd.Stage:
     """Create the stage for ``assembly`` at ``path`` (not yet saved).
 
     Args:
@@ -47,6 +49,8 @@ def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None
         colliding: display colour for parts in a colliding pair, by part name.
         markers: ``{"name", "point" (3,), "phase_deg", "index"}``: a red sphere shown at
             the time code ``index`` where a pair collides worst.
+        windows: [start, end) deg of each part that exists only then: its ``visibility`` is
+            time-sampled, invisible at the time codes outside the window.
     """
     stage = Usd.Stage.CreateNew(str(path))
     UsdGeom.SetStageMetersPerUnit(stage, METERS_PER_UNIT)
@@ -94,6 +98,10 @@ def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None
         color = colliding.get(part.name, part.color)
         mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*color)]))
         mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
+        if animated and windows and part.name in windows:
+            vis = xf.CreateVisibilityAttr()
+            for i, shown in enumerate(visible(ph, windows[part.name])):
+                vis.Set(UsdGeom.Tokens.inherited if shown else UsdGeom.Tokens.invisible, Usd.TimeCode(i))
         if part.name in colliding:
             mesh.GetPrim().SetCustomDataByKey("geomgen:collides", True)
     if markers:

@@ -134,3 +134,18 @@ class Assembly:
             if p.name == name:
                 return p
         raise KeyError(name)
+
+
+def part_windows(assembly: "Assembly") -> dict[str, tuple[float, float]]:
+    """The parts that exist only in a window of the cycle (a planted plug, a gripped block):
+    those whose every pair is checked over a window; each maps to the union [start, end) deg
+    of its pairs' windows."""
+    spans: dict[str, list[tuple[float, float] | None]] = {}
+    for pair in assembly.pairs:
+        for name in (pair.a, pair.b):
+            spans.setdefault(name, []).append(pair.window_deg)
+    out = {}
+    for name, ws in spans.items():
+        if ws and all(w is not None for w in ws):
+            out[name] = (min(w[0] for w in ws if w), max(w[1] for w in ws if w))
+    return dict(sorted(out.items()))
