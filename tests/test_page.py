@@ -3,7 +3,6 @@ their windows in both, and the page works in headless Chromium (skipped without 
 
 from __future__ import annotations
 
-import base64
 import io
 import re
 import shutil
