@@ -17,7 +17,7 @@ $(STAMP): pyproject.toml
 demo: $(STAMP)
 	@for t in $(DEMO_TEMPLATES); do \
 		$(BIN)/geomgen generate templates/$$t.toml; rc=$$?; \
-		if [ $$rc -eq 1 ]; then echo "$$t: interference found, see out/$$t/report.md"; \
+		if [ $$rc -eq 1 ]; then echo "$$t: interference found, see out/$$t/report.html"; \
 		elif [ $$rc -ne 0 ]; then exit $$rc; fi; \
 	done
 

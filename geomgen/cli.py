@@ -210,5 +210,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"geomgen: warning: {w}", file=sys.stderr)
     collides = bool(report.get("interference", {}).get("collides", False))
     if not args.quiet:
-        print(f"{report['mechanism']}: {len(report['files']) + 1} files in {result.out_dir}")
+        print(f"{report['mechanism']}: {len(report['files']) + 1} files in {result.out_dir}; "
+              f"open {result.out_dir / 'report.html'} in a browser")
     return EXIT_INTERFERENCE if collides else EXIT_OK

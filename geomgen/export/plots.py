@@ -161,8 +161,14 @@ def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
     """P and Q absolute paths for each spacing with the ridge surface and the planted plug
     (like seed 000, Fig. 10), to ``path`` (PNG)."""
     paths = assembly.data.paths
-    fig, axes = plt.subplots(1, len(paths), figsize=(5 * len(paths), 6), squeeze=False)
-    for ax, (S, info) in zip(axes[0], paths.items()):
+    pts = np.vstack([np.vstack([info["P"], info["Q"]]) for info in paths.values()])
+    pad = 0.04 * np.ptp(pts, axis=0)
+    lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
+    width = 11.0                    # inches; each panel as tall as the paths at equal scale
+    panel = width * 0.86 * (hi[1] - lo[1]) / (hi[0] - lo[0])
+    fig, axes = plt.subplots(len(paths), 1, figsize=(width, len(paths) * (panel + 0.55) + 0.5), squeeze=False,
+                             sharex=True)
+    for k, (ax, (S, info)) in enumerate(zip(axes[:, 0], paths.items())):
         P, Q = info["P"], info["Q"]
         ax.plot(Q[:, 0], Q[:, 1], color="tab:blue", lw=1.0, label="back tip Q")
         ax.plot(P[:, 0], P[:, 1], color="tab:red", lw=1.0, label="front tip P")
@@ -171,11 +177,15 @@ def plot_planter_paths(assembly: Assembly, params, path: Path) -> None:
         r, h = params.plug.diameter / 2.0, params.plug.height
         x0, y0 = info["plant_x"], info["bottom_y"]
         ax.add_patch(plt.Rectangle((x0 - r, y0), 2 * r, h, color="tab:green", alpha=0.4, label="plug"))
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
         ax.set_aspect("equal")
-        ax.set_title(f"S = {S:g} mm, lambda = {2 * np.pi * params.gear_train.Rd / (params.gear_train.n_arms * S):.3f}")
-        ax.set_xlabel("x, forward (mm)")
+        lam = 2 * np.pi * params.gear_train.Rd / (params.gear_train.n_arms * S)
+        ax.set_title(f"S = {S:g} mm, lambda = {lam:.3f}", fontsize=10)
         ax.set_ylabel("y (mm)")
-        ax.legend(fontsize=7, loc="upper right")
+        if k == 0:
+            ax.legend(fontsize=8, loc="upper right", ncol=4)
+    axes[-1, 0].set_xlabel("x, forward (mm)")
     fig.tight_layout()
     with writing(path):
         fig.savefig(path, dpi=90, metadata=_PNG_META)
