@@ -53,7 +53,7 @@ def tmpfs(request):
     if os.geteuid() != 0 or shutil.which("mount") is None:
         pytest.skip("mounting a tmpfs needs root")
     where = Path(tempfile.mkdtemp(prefix="geomgen-fs-"))
-    size = getattr(request, "param", 600)
+    size = getattr(request, "param", 1600)    # a check of the pick-up fits (1.1 MB), a generate beside it does not
     r = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}k", "tmpfs", str(where)], capture_output=True)
     if r.returncode != 0:
         where.rmdir()
