@@ -52,7 +52,7 @@ def _inline_images(body: str, folder: Path) -> str:
 def _tag_interference_rows(body: str, interference: dict[str, Any] | None) -> str:
     """The interference table's body rows with ``data-phase``, ``data-a`` and ``data-b``, in the
     table's order (closest pair first, as report.md sorts them)."""
-    if not interference:
+    if not interference or not interference["pairs"]:
         return body
     pairs = sorted(interference["pairs"], key=lambda q: q["min_clearance_mm"])
     head = body.find("<h2>Interference</h2>")
