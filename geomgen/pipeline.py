@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Callable
 
 from geomgen.export import folder
-from geomgen.export.dxf import write_dxf
 from geomgen.export.html import write_report_html
 import numpy as np
 
@@ -19,10 +18,6 @@ from geomgen.interference.result import PairResult
 from geomgen.interference.sweep import sweep
 from geomgen.export.oserrors import WriteError, write_error
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
-from geomgen.export.stl import write_stl
-from geomgen.export.usd import write_usd
-from geomgen.export.workshop import (step_solids, write_assembly_step, write_bom_csv, write_print_stls,
-                                     write_sheets)
 from geomgen.manufacturing.bom import bom_rows
 from geomgen.manufacturing.plan import Workshop, manufacturing_section, plan_workshop, unrouted_warnings
 from geomgen.mechanisms import registry
@@ -233,6 +228,7 @@ Record = Callable[[str, str, str], None]
 def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Workshop, *,
                     formats: tuple[str, ...], progress: Progress, record: Record, tm: Timings) -> list[dict]:
     """Print-ready STLs, nested sheets and the STEP assembly; returns the STEP's solids."""
+    from geomgen.export.workshop import step_solids, write_assembly_step, write_print_stls, write_sheets
     if "stl" in formats:
         progress("print-ready STL")
         with tm.stage("print"):
@@ -258,6 +254,10 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
                workshop: Workshop, timings: Timings) -> dict:
     tol, tm = params.output.tolerance, timings
+    # the writers' libraries (ezdxf, USD) are loaded only by a run that writes their files
+    from geomgen.export.dxf import write_dxf
+    from geomgen.export.stl import write_stl
+    from geomgen.export.usd import write_usd
     files: list[dict[str, str]] = []
 
     def record(rel: str, kind: str, part: str) -> None:
@@ -322,6 +322,7 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
     bom = bom_rows(assembly, workshop, files_of)
     data["manufacturing"] = manufacturing_section(workshop, params, files_of, bom=bom, step_solids=step_rows)
     if formats:                                   # generate; check writes the report alone
+        from geomgen.export.workshop import write_bom_csv
         with tm.stage("bom"):
             write_bom_csv(bom, tmp / "bom.csv")
             record("bom.csv", "bom", "")

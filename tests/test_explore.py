@@ -350,16 +350,13 @@ def test_a_local_cluster_gives_the_pools_rows_with_a_worker_killed(reference, cl
 
 
 def test_a_candidate_past_its_time_limit_is_recorded(tmp_path):
-    seedmeter = (ROOT / "templates" / "seedmeter.toml").read_text()
-    (tmp_path / "seedmeter.toml").write_text(seedmeter)
-    study = tmp_path / "slow.toml"
-    study.write_text('base = "seedmeter.toml"\nsampler = "grid"\nbudget = 1\ntime_limit = 1\n'
-                     '[vary]\n"needles.stagger" = { values = [5.0] }\n')
+    study = _study(tmp_path, 'base = "pickup.toml"\nsampler = "grid"\nbudget = 1\ntime_limit = 0.1\n'
+                             '[vary]\n"linkage.l1" = { values = [66.5] }\n')
     out = tmp_path / "out"
     assert main(["explore", str(study), "--out", str(out), "--workers", "1", "-q"]) == 1
-    row = json.loads(_rows(out)[1])
-    assert row["stage"] == "time limit" and "time limit of 1 s" in row["error"] and not row["feasible"]
-    assert "time limit,over the time limit of 1 s" in (out / "results.csv").read_text()
+    row = json.loads(_rows(out)[1])            # built in 15 ms, swept in about 1 s: stopped in the sweep
+    assert row["stage"] == "time limit" and "time limit of 0.1 s" in row["error"] and not row["feasible"]
+    assert "time limit,over the time limit of 0.1 s" in (out / "results.csv").read_text()
 
 
 def test_a_folder_of_other_files_and_a_bad_address_are_refused(tmp_path, capsys):

@@ -90,9 +90,9 @@ def test_glb_and_usd_place_every_part_alike_at_8_phases(name, tmp_path):
 
 
 @pytest.fixture(scope="module")
-def pages(tmp_path_factory) -> dict[str, Path]:
-    out = {}
-    for name in MECHANISMS:
+def pages(tmp_path_factory, seedmeter_out) -> dict[str, Path]:
+    out = {"seedmeter": seedmeter_out / "report.html"}        # generated once for the whole suite
+    for name in ("planter", "pickup"):
         folder = tmp_path_factory.mktemp("page") / name
         run(TEMPLATES / f"{name}.toml", folder, report_only=True, step_deg=SWEEP_STEP)
         out[name] = folder / "report.html"

@@ -6,7 +6,7 @@ base = "../pickup.toml"          # the parameter file candidates start from (rel
 sampler = "sobol"                # grid | sobol | nsga2
 budget = 256                     # candidates
 seed = 0
-time_limit = 300                 # seconds per candidate (optional)
+time_limit = 300                 # seconds per candidate, at least 0.1 (optional)
 resolution = 0.01                # ranges are sampled in multiples of this, mm or deg (optional)
 population = 16                  # nsga2: candidates per generation (optional)
 best = 10                        # how many best designs to write (optional)
@@ -199,7 +199,7 @@ def _study(path: Path, data: dict[str, Any], *, budget: int | None, seed: int | 
             grid_levels(variables, budget)
         except ValueError as exc:
             raise ParamError(str(exc), key="budget", allowed="a whole number at least that") from None
-    time_limit = float(_number(data, "time_limit", 1.0, 86_400.0, default=300.0))
+    time_limit = float(_number(data, "time_limit", 0.1, 86_400.0, default=300.0))
     population = _whole(data, "population", 2, 10_000, default=min(16, max(2, budget)))
     best = _whole(data, "best", 1, 1000, default=10)
     study = Study(path=path, name=path.stem, base_path=base_path, base_text=base_text, base=base,
