@@ -84,7 +84,7 @@ def test_check_writes_the_report_alone(tmp_path):
 
 
 def test_pickup_generates_and_reports_the_tray_push(tmp_path):
-    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(tmp_path / "p"))
+    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(tmp_path / "p"), "--step", "10")
     # on the branch that keeps the transmission angle, the first swing pushes the tips into the tray
     assert r.returncode == 1, r.stderr
     report = (tmp_path / "p" / "report.json").read_text()
@@ -106,9 +106,11 @@ def test_foreign_folder_is_not_replaced(tmp_path):
 
 def test_rerun_replaces_own_files_and_keeps_the_users(tmp_path):
     out = tmp_path / "o"
-    assert geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "-q").returncode == 1
+    assert geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "--formats", "stl,usd",
+                   "--step", "10", "-q").returncode == 1
     (out / "stale.stl").write_text("x")                      # not geomgen's: kept
-    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "--formats", "usd", "-q")
+    r = geomgen("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out), "--formats", "usd", "--step", "10",
+                "-q")
     assert r.returncode == 1
     assert r.stdout == ""
     assert (out / "stale.stl").read_text() == "x"
@@ -129,7 +131,7 @@ def test_small_tooth_counts_warn_about_undercut(tmp_path):
         text = text.replace(old, new, 1)
     small = tmp_path / "small.toml"
     small.write_text(text)
-    r = geomgen("generate", str(small), "--out", str(tmp_path / "o"), "--formats", "stl")
+    r = geomgen("generate", str(small), "--out", str(tmp_path / "o"), "--formats", "stl", "--step", "5")
     assert r.returncode == 0, r.stderr
     assert "undercut" in r.stderr
     report = (tmp_path / "o" / "report.json").read_text()
