@@ -228,6 +228,8 @@ Record = Callable[[str, str, str], None]
 def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Workshop, *,
                     formats: tuple[str, ...], progress: Progress, record: Record, tm: Timings) -> list[dict]:
     """Print-ready STLs, nested sheets and the STEP assembly; returns the STEP's solids."""
+    if not set(formats) & {"stl", "dxf", "step"}:
+        return []                               # check: nothing for the workshop
     from geomgen.export.workshop import step_solids, write_assembly_step, write_print_stls, write_sheets
     if "stl" in formats:
         progress("print-ready STL")
@@ -254,16 +256,14 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
                workshop: Workshop, timings: Timings) -> dict:
     tol, tm = params.output.tolerance, timings
-    # the writers' libraries (ezdxf, USD) are loaded only by a run that writes their files
-    from geomgen.export.dxf import write_dxf
-    from geomgen.export.stl import write_stl
-    from geomgen.export.usd import write_usd
     files: list[dict[str, str]] = []
 
     def record(rel: str, kind: str, part: str) -> None:
         files.append({"path": rel, "kind": kind, "part": part, "sha256": sha256_file(tmp / rel)})
 
+    # each writer's library (ezdxf, USD) is loaded only by a run that writes its files
     if "stl" in formats:
+        from geomgen.export.stl import write_stl
         with tm.stage("stl"):
             (tmp / "stl").mkdir()
             for i, part in enumerate(assembly.parts, start=1):
@@ -272,6 +272,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                 write_stl(part, tmp / rel)
                 record(rel, "stl", part.name)
     if "dxf" in formats:
+        from geomgen.export.dxf import write_dxf
         with tm.stage("dxf"):
             (tmp / "dxf").mkdir()
             for part in assembly.parts:
@@ -282,6 +283,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                 write_dxf(part.profile, tmp / rel, kerf=params.output.kerf, tol=tol)   # kerf checked in run
                 record(rel, "dxf", part.name)
     if "usd" in formats:
+        from geomgen.export.usd import write_usd
         progress("USD stage")
         with tm.stage("usd"):
             rel = f"{assembly.mechanism}.usda"
