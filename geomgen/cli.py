@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 from geomgen import __version__
 from geomgen.export.oserrors import WriteError
 from geomgen.params import ParamError
+from geomgen.terminal import StatusLine
 
 if TYPE_CHECKING:
     from geomgen.timings import Timings
@@ -47,24 +48,11 @@ def _describe(path: Path) -> str:
     return ""
 
 
-class _Progress:
+class _Progress(StatusLine):
     """Stage names on one rewritten stderr line, only on a terminal and without --quiet."""
 
-    def __init__(self, enabled: bool) -> None:
-        self.enabled = enabled and sys.stderr.isatty()
-        self.width = 0
-
     def __call__(self, stage: str) -> None:
-        if self.enabled:
-            text = f"geomgen: {stage}"
-            sys.stderr.write("\r" + text.ljust(self.width))
-            sys.stderr.flush()
-            self.width = len(text)
-
-    def done(self) -> None:
-        if self.enabled and self.width:
-            sys.stderr.write("\r" + " " * self.width + "\r")
-            sys.stderr.flush()
+        self.show(f"geomgen: {stage}")
 
 
 def _default_out(params: Path) -> Path:

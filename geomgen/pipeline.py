@@ -256,6 +256,7 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
                workshop: Workshop, timings: Timings) -> dict:
     tol, tm = params.output.tolerance, timings
+    view = _usd_options(assembly, params, results)      # the animation, for the USD and report.html
     files: list[dict[str, str]] = []
 
     def record(rel: str, kind: str, part: str) -> None:
@@ -287,19 +288,20 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
         progress("USD stage")
         with tm.stage("usd"):
             rel = f"{assembly.mechanism}.usda"
-            write_usd(assembly, tmp / rel, **_usd_options(assembly, params, results))
+            write_usd(assembly, tmp / rel, **view)
             record(rel, "usd", "")
     step_rows = _write_workshop(assembly, params, tmp, workshop, formats=formats, progress=progress,
                                 record=record, tm=tm)
     with tm.stage("report"):
         return _write_report(assembly, params, tmp, formats=formats, source=source, progress=progress,
                              results=results, phases=phases, workshop=workshop, files=files, record=record,
-                             step_rows=step_rows, tm=tm)
+                             step_rows=step_rows, view=view, tm=tm)
 
 
 def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...], source: str,
                   progress: Progress, results: list[PairResult], phases: np.ndarray, workshop: Workshop,
-                  files: list[dict[str, str]], record: Record, step_rows: list[dict], tm: Timings) -> dict:
+                  files: list[dict[str, str]], record: Record, step_rows: list[dict], view: dict,
+                  tm: Timings) -> dict:
     """The plots, bom.csv (generate), report.md, report.html and report.json; returns the report data."""
     tol = params.output.tolerance
     images = []
@@ -328,10 +330,10 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
         with tm.stage("bom"):
             write_bom_csv(bom, tmp / "bom.csv")
             record("bom.csv", "bom", "")
-    write_report_md(data, tmp / "report.md", images=images)
+    md_text = write_report_md(data, tmp / "report.md", images=images)
     record("report.md", "report", "")
     progress("report.html")
-    write_report_html(assembly, tmp, interference=data["interference"], view=_usd_options(assembly, params, results))
+    write_report_html(assembly, tmp, md_text, interference=data["interference"], view=view)
     record("report.html", "report", "")
     data["files"] = files
     write_report_json(data, tmp / "report.json")

@@ -7,6 +7,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from geomgen.terminal import StatusLine
+
 EXIT_OK, EXIT_NONE_FEASIBLE, EXIT_INVALID, EXIT_INTERNAL, EXIT_ENVIRONMENT = 0, 1, 2, 3, 4
 
 
@@ -52,28 +54,25 @@ def _positive(text: str) -> int:
     return value
 
 
-class Bar:
+class Bar(StatusLine):
     """A progress bar on stderr, only on a terminal and without --quiet."""
 
     def __init__(self, enabled: bool, name: str) -> None:
-        self.enabled = enabled and sys.stderr.isatty()
+        super().__init__(enabled)
         self.name = name
-        self.width = 0
 
     def __call__(self, done: int, total: int, feasible: int) -> None:
-        if not self.enabled:
-            return
         n = 30
         filled = n * done // max(total, 1)
-        text = f"explore {self.name} [{'#' * filled}{'-' * (n - filled)}] {done}/{total}, {feasible} feasible"
-        sys.stderr.write("\r" + text.ljust(self.width))
-        sys.stderr.flush()
-        self.width = len(text)
+        self.show(f"explore {self.name} [{'#' * filled}{'-' * (n - filled)}] {done}/{total}, {feasible} feasible")
 
-    def done(self) -> None:
-        if self.enabled and self.width:
-            sys.stderr.write("\r" + " " * self.width + "\r")
-            sys.stderr.flush()
+
+def _error(message: str, status: int, bar: StatusLine | None = None) -> int:
+    """Clear the progress bar, print one error line; returns ``status``."""
+    if bar is not None:
+        bar.done()
+    print(f"geomgen: error: {message}", file=sys.stderr)
+    return status
 
 
 def main(args: argparse.Namespace) -> int:
@@ -100,44 +99,31 @@ def _main(args: argparse.Namespace) -> int:
     try:
         study = load_study(args.study, budget=args.budget, seed=args.seed)
     except ParamError as exc:
-        print(f"geomgen: error: {exc} (nothing was written)", file=sys.stderr)
-        return EXIT_INVALID
+        return _error(f"{exc} (nothing was written)", EXIT_INVALID)
     out = args.out if args.out is not None else Path("out") / "studies" / args.study.stem
     if args.out is None:
         out.parent.mkdir(parents=True, exist_ok=True)
     elif not out.resolve().parent.is_dir():
-        print(f"geomgen: error: cannot write {out}: its parent folder does not exist (nothing was written)",
-              file=sys.stderr)
-        return EXIT_ENVIRONMENT
+        return _error(f"cannot write {out}: its parent folder does not exist (nothing was written)",
+                      EXIT_ENVIRONMENT)
     bar = Bar(not args.quiet, study.name)
+    kept = "the finished candidates are kept; --resume goes on"
     try:
         outcome = run_study(study, out, workers=args.workers or sweep_workers(), scheduler=args.scheduler,
                             resume=args.resume, progress=bar)
         bar.done()
         best = write_outputs(study, outcome.rows, out)
     except ParamError as exc:
-        bar.done()
-        print(f"geomgen: error: {exc} (nothing was changed)", file=sys.stderr)
-        return EXIT_INVALID
-    except Unreachable as exc:
-        bar.done()
-        print(f"geomgen: error: {exc} (the finished candidates are kept; --resume goes on)", file=sys.stderr)
-        return EXIT_ENVIRONMENT
+        return _error(f"{exc} (nothing was changed)", EXIT_INVALID, bar)
+    except (Unreachable, WriteError) as exc:
+        return _error(f"{exc} ({kept})", EXIT_ENVIRONMENT, bar)
     except Busy as exc:
-        bar.done()
-        print(f"geomgen: error: {exc}; wait for it or give another --out (nothing was changed)", file=sys.stderr)
-        return EXIT_ENVIRONMENT
-    except WriteError as exc:
-        bar.done()
-        print(f"geomgen: error: {exc} (the finished candidates are kept; --resume goes on)", file=sys.stderr)
-        return EXIT_ENVIRONMENT
+        return _error(f"{exc}; wait for it or give another --out (nothing was changed)", EXIT_ENVIRONMENT, bar)
     except OSError as exc:
-        bar.done()
         if exc.errno not in WRITE_ERRNOS:
+            bar.done()
             raise
-        print(f"geomgen: error: cannot write {exc.filename or out}: {exc.strerror} (the finished candidates "
-              "are kept; --resume goes on)", file=sys.stderr)
-        return EXIT_ENVIRONMENT
+        return _error(f"cannot write {exc.filename or out}: {exc.strerror} ({kept})", EXIT_ENVIRONMENT, bar)
     except KeyboardInterrupt:
         bar.done()
         print(f"geomgen: interrupted; the finished candidates are kept in {out} (--resume goes on)",

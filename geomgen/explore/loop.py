@@ -108,7 +108,7 @@ def _loop(study: Study, sampler: Any, store: Store, *, workers: int, scheduler: 
             if todo:
                 if runner is None:
                     runner = make_runner(workers=workers, scheduler=scheduler)
-                runner.run(study, _spread(todo), finish)
+                runner.run(study, todo, finish)          # in id order: the order they start in
                 todo = []
             sampler.tell([rows[cid] for cid in ids])
         total = sum(1 for i in rows if i > 0)           # a grid may hold fewer than the budget
@@ -118,7 +118,3 @@ def _loop(study: Study, sampler: Any, store: Store, *, workers: int, scheduler: 
             runner.close()
     return dict(sorted(rows.items()))
 
-
-def _spread(todo: list[tuple[int, dict[str, Any]]]) -> list[tuple[int, dict[str, Any]]]:
-    """The tasks in id order, which is also the order they start in."""
-    return sorted(todo, key=lambda t: t[0])

@@ -108,20 +108,20 @@ def page(md_text: str, folder: Path, *, interference: dict[str, Any] | None, glb
         "</body>", "</html>", ""])
 
 
-def write_report_html(assembly: Any, folder: Path, *, interference: dict[str, Any] | None,
+def write_report_html(assembly: Any, folder: Path, md_text: str, *, interference: dict[str, Any] | None,
                       view: dict[str, Any]) -> None:
-    """Write ``folder/report.html`` from ``folder/report.md`` and its plots.
+    """Write ``folder/report.html`` from report.md's text and the plots in ``folder``.
 
     Args:
         assembly: the mechanism.
-        folder: the output folder being written (report.md and the plots are in it).
+        folder: the output folder being written (the plots are in it).
+        md_text: report.md's text.
         interference: report.json's interference block.
         view: the animation: ``phases_deg``, ``period_s``, ``colliding``, ``windows`` (as for the USD).
     """
     from geomgen.export.gltf import glb_bytes
     glb = glb_bytes(assembly, phases_deg=view["phases_deg"], period_s=view["period_s"],
                     colliding=view["colliding"], windows=view["windows"])
-    text = page((folder / "report.md").read_text(encoding="utf-8"), folder, interference=interference, glb=glb,
-                cycle_deg=float(assembly.cycle_deg), period_s=float(view["period_s"]),
-                title=f"geomgen report: {assembly.mechanism}")
+    text = page(md_text, folder, interference=interference, glb=glb, cycle_deg=float(assembly.cycle_deg),
+                period_s=float(view["period_s"]), title=f"geomgen report: {assembly.mechanism}")
     write_text(folder / "report.html", text)

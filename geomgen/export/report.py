@@ -176,8 +176,8 @@ def _workshop_md(mf: dict[str, Any] | None) -> list[str]:
     return out + [""]
 
 
-def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> None:
-    """Write the human report: gear data, mesh, parts, files and plots.
+def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str, str]]) -> str:
+    """Write the human report: gear data, mesh, parts, files and plots; returns its text.
 
     Args:
         data: the report.json content.
@@ -232,4 +232,6 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
     out.append("")
     for title, rel in images:
         out += [f"## {title}", "", f"![{title}]({rel})", ""]
-    write_text(path, "\n".join(out))
+    text = "\n".join(out)
+    write_text(path, text)
+    return text

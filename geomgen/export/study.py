@@ -11,7 +11,7 @@ import io
 import os
 import shutil
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from geomgen.explore.ranking import best_rows, closest_rows, front_rows
 from geomgen.explore.study import Study
@@ -21,9 +21,10 @@ from geomgen.export.oserrors import write_bytes, write_text, writing
 FIXED = ("feasible", "min_clearance_mm", "stage", "error")
 
 
-def _atomic_text(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    write_text(tmp, text)
+def _replacing(path: Path, write: Callable[[Path], None]) -> None:
+    """``write(tmp)`` beside ``path`` (same suffix), then rename it into place in one step."""
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    write(tmp)
     os.replace(tmp, path)
 
 
@@ -50,7 +51,7 @@ def write_csv(study: Study, rows: dict[int, dict[str, Any]], path: Path) -> None
     w.writeheader()
     for rec in table(study, rows):
         w.writerow({k: _cell(v) for k, v in rec.items()})
-    _atomic_text(path, buf.getvalue())
+    _replacing(path, lambda tmp: write_text(tmp, buf.getvalue()))
 
 
 def _cell(v: Any) -> str:
@@ -73,9 +74,7 @@ def write_parquet(study: Study, rows: dict[int, dict[str, Any]], path: Path) -> 
         arrays.append(pa.array(col, type=_arrow_type(col)))
     sink = pa.BufferOutputStream()
     pq.write_table(pa.Table.from_arrays(arrays, names=names), sink)
-    tmp = path.with_name(f".{path.name}.tmp")
-    write_bytes(tmp, sink.getvalue().to_pybytes())
-    os.replace(tmp, path)
+    _replacing(path, lambda tmp: write_bytes(tmp, sink.getvalue().to_pybytes()))
 
 
 def _arrow_type(col: list[Any]) -> Any:
@@ -175,11 +174,7 @@ def write_outputs(study: Study, rows: dict[int, dict[str, Any]], out_dir: Path) 
     write_csv(study, rows, out_dir / "results.csv")
     write_parquet(study, rows, out_dir / "results.parquet")
     chosen = write_best(study, rows, out_dir / "best")
-    tmp = out_dir / ".pareto.png.tmp.png"
-    write_pareto(study, rows, tmp)
-    os.replace(tmp, out_dir / "pareto.png")
-    tmp = out_dir / ".study.md.tmp"
-    write_study_md(study, rows, chosen, closest_rows(rows, 5), tmp)
-    os.replace(tmp, out_dir / "study.md")
+    _replacing(out_dir / "pareto.png", lambda tmp: write_pareto(study, rows, tmp))
+    _replacing(out_dir / "study.md", lambda tmp: write_study_md(study, rows, chosen, closest_rows(rows, 5), tmp))
     return chosen
 
