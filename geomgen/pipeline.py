@@ -13,7 +13,7 @@ from geomgen.export.html import write_report_html
 import numpy as np
 
 from geomgen.export.plots import plot_clearances
-from geomgen.interference.report import clearance_curves, summary
+from geomgen.interference.report import clearance_curves, short_warnings, summary
 from geomgen.interference.result import PairResult
 from geomgen.interference.sweep import sweep
 from geomgen.export.oserrors import WriteError, write_error
@@ -318,6 +318,7 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
     progress("report")
     data = report_data(assembly, params.model_dump(mode="json"), source, files,
                        interference=summary(results, phases))
+    data["warnings"] += short_warnings(data["interference"]["stats"]["uncertified_pairs"])
     data["warnings"] += unrouted_warnings(workshop)
     files_of: dict[str, list[str]] = {}                 # what the workshop makes each part from
     for f in files:

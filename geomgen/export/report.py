@@ -10,6 +10,7 @@ from typing import Any
 from geomgen import __version__
 from geomgen.export.oserrors import write_text
 from geomgen.mechanisms.assembly import Assembly
+from geomgen.provenance import provenance
 
 
 def sha256_file(path: Path) -> str:
@@ -35,6 +36,7 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
     placements = assembly.placements
     return {
         "geomgen_version": __version__,
+        "provenance": provenance(),
         "mechanism": assembly.mechanism,
         "source": source,
         "units": {"length": "mm", "angle": "deg", "time": "s"},
@@ -187,6 +189,10 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
     d = data["derived"]
     out = [f"# geomgen report: {data['mechanism']}", "",
            f"From `{data['source']}`, geomgen {data['geomgen_version']}. Units: mm, degrees.", ""]
+    prov = data.get("provenance")
+    if prov:
+        libs = ", ".join(f"{k} {v or 'not installed'}" for k, v in prov["packages"].items())
+        out += [f"Made with Python {prov['python']}, {libs}.", ""]
     if data["warnings"]:
         out += ["## Warnings", ""] + [f"- {w}" for w in data["warnings"]] + [""]
     gears = d.get("gears", {})

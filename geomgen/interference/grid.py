@@ -80,7 +80,7 @@ class Grid:
             pp = whole if whole is None or whole.rest is None else planar.prism_pair(a.part, b.part, dz, band)
             if pp is not None:
                 m = planar_walk.model([pp.inside, pp.rest], pp.section, moving_is_a=not pp.swapped,
-                                      exact=pp.rest is None)
+                                      exact=pp.rest is None, slack=pp.slack)
             elif not convex and (a.convex and b.convex
                                  or len(a.part.faces) * len(b.part.faces) < PROJECTION_FACES):
                 m = None          # FCL measures small or convex parts in microseconds: no 2D view

@@ -67,6 +67,28 @@ def is_prism(part: Part) -> bool:
     return bool(np.all((np.abs(z) < 1e-9) | (np.abs(z - part.thickness) < 1e-9)))
 
 
+REST_BAND_MM = 0.002
+"""How far (mm) the outline of the rest of a part may stick out of its slice's outline and
+still be left out of the 2D model.  Boolean and rounding noise puts it there: manifold3d
+4.0 leaves bore-rim vertices about 1e-3 mm off their circle, and the seed meter's tube end
+then sticks out of its slice by 2e-5 mm.  What sticks out is carried into the bound
+(``PrismPair.slack``), so this only decides the speed, never the guarantee."""
+_SLACK_STEPS = (0.0, 1e-6, 1e-5, 1e-4, 1e-3, REST_BAND_MM)
+"""The excesses tried, smallest first: a fixed ladder, so that noise well below a step
+never changes the slack a pair takes."""
+
+
+def rest_excess(rest: shapely.Geometry, inside: shapely.Geometry) -> float | None:
+    """The least step of ``_SLACK_STEPS`` (mm) by which ``inside`` grown holds ``rest``, or
+    None when none up to ``REST_BAND_MM`` does.  (GEOS rounds a buffer's arcs by chords
+    inside them, so what the grown outline holds lies within the step of ``inside``.)"""
+    for e in _SLACK_STEPS:
+        grown = inside if e == 0.0 else shapely.buffer(inside, e)
+        if shapely.difference(rest, grown).is_empty:
+            return e
+    return None
+
+
 @dataclass
 class PrismPair:
     """A part a against a prism b, both in their own frames.
@@ -75,14 +97,18 @@ class PrismPair:
         swapped: a is the pair's second part (the prism is the first).
         inside: outline of a's slice within b's z range (a's frame), or None.
         rest: outline of the rest of a, or None when a lies within b's z range or that
-            outline lies within ``inside`` (then it is never the nearer).
+            outline lies within ``inside`` grown by ``slack`` (then it is never nearer
+            than the slice less ``slack``).
         section: b's section (b's frame).
+        slack: how far (mm) the rest's outline may stick out of the slice's where ``rest``
+            is None: the 2D distance of the slice overstates the parts' by at most this.
     """
 
     swapped: bool
     inside: shapely.Geometry
     rest: shapely.Geometry | None
     section: shapely.Geometry
+    slack: float = 0.0
 
     @property
     def inside_edges(self) -> shapely.Geometry:
@@ -114,9 +140,12 @@ def prism_pair(a: Part, b: Part, dz: float, band: float | None = None) -> PrismP
         if inside is None or inside.is_empty:
             continue
         section = outline(to_manifold(prism))
-        if rest is not None and shapely.difference(rest, shapely.buffer(inside, 1e-6)).is_empty:
-            rest = None         # its outline lies within the slice's: never nearer in 2D
-        return PrismPair(swapped, inside, rest, section)
+        slack = rest_excess(rest, inside) if rest is not None else 0.0
+        if slack is None:
+            return PrismPair(swapped, inside, rest, section)
+        # the rest's outline lies within the slice's grown by the slack: never nearer in 2D
+        # than the slice less the slack
+        return PrismPair(swapped, inside, None, section, slack)
     return None
 
 
@@ -130,7 +159,8 @@ def _placed(pp: PrismPair, geom: shapely.Geometry, ma: np.ndarray, mb: np.ndarra
 def distance(pp: PrismPair, ma: np.ndarray, mb: np.ndarray) -> tuple[float | None, float]:
     """(distance in mm between the parts' surfaces, or None when the rest of the part may be
     nearer; seconds spent).  0 where the outlines cross; not 0 for a part wholly inside
-    the prism (see ``overlaps``).
+    the prism (see ``overlaps``).  A real distance between points of the two parts, at most
+    ``pp.slack`` above theirs.
 
     Args:
         pp: the set-up.  ma, mb: the pair's two 4x4 placements, in the pair's order.

@@ -58,6 +58,9 @@ class Model:
         moving, fixed: features (``paths.features``), each in its own part's frame.
         moving_geom, fixed_geom: the same outlines as shapely geometry.
         moving_is_a: the moving outline belongs to the pair's first part.
+        slack: how much (mm) the 2D distance of an exact model may overstate the parts'
+            (``planar.PrismPair.slack``); the walk aims that much higher and its
+            certificate is that much lower.
     """
 
     moving: Features
@@ -66,16 +69,23 @@ class Model:
     fixed_geom: shapely.Geometry
     moving_is_a: bool
     exact: bool
+    slack: float = 0.0
 
 
 def model(moving_geoms: list[shapely.Geometry], fixed_geom: shapely.Geometry, *, moving_is_a: bool,
-          exact: bool) -> Model | None:
-    """The 2D model of a pair, or None when an outline is empty."""
+          exact: bool, slack: float = 0.0) -> Model | None:
+    """The 2D model of a pair, or None when an outline is empty.
+
+    Args:
+        slack: how much (mm) the outlines' distance may overstate the parts' (>= 0).
+    """
+    if slack < 0.0:
+        raise ValueError(f"slack {slack} mm: must be >= 0")
     geoms = [g for g in moving_geoms if g is not None and not g.is_empty]
     if not geoms or fixed_geom is None or fixed_geom.is_empty:
         return None
     whole = shapely.union_all(geoms)
-    return Model(features(geoms), features([fixed_geom]), whole, fixed_geom, moving_is_a, exact)
+    return Model(features(geoms), features([fixed_geom]), whole, fixed_geom, moving_is_a, exact, slack)
 
 
 def motion(c: np.ndarray, s: np.ndarray, tx: np.ndarray, ty: np.ndarray) -> Motion2D:
@@ -96,7 +106,8 @@ class Found:
     """What the planar walk found over its range.
 
     Attributes:
-        certified: lower bound on the 2D distance at every phase of the range, mm.
+        certified: lower bound on the parts' distance at every phase of the range, mm: on
+            the 2D distance, less the model's ``slack``.
         best: the smallest 2D distance measured, mm, at fine phase ``node``.
         samples: (fine phase index, distance) pairs measured on the way, for the plots.
         intervals: intervals evaluated.  phases: fine phases evaluated.
@@ -140,7 +151,7 @@ def walk(m: Model, mo: Motion2D, w0: int, w1: int, *, k: int, h: float, segments
     state = _State(m, mo, w0, w1, k=k, h=h, segments=segments, box=box, dense=dense)
     if not state.seed():
         return None
-    if not state.search(certified_goal, limit=MAX_INTERVALS):
+    if not state.search(lambda c: certified_goal(c) + m.slack, limit=MAX_INTERVALS):
         return None
     state.refine()
     return state.found()
@@ -307,7 +318,8 @@ class _State:
         if exact < self.best:
             self.best = exact
         self.samples.append((self.node, self.best))
-        certified = min([h[0] for h in self.heap] + self.final + [self.best])
+        # a bound on the parts' distance: the outlines' less what they may overstate it by
+        certified = min([h[0] for h in self.heap] + self.final + [self.best]) - self.m.slack
         # where the distance dips lowest, interval by interval: where to measure in 3D when
         # the 2D distance is only a bound
         dips = sorted(set(self.lowest.values()))

@@ -9,7 +9,10 @@ import numpy as np
 from geomgen.interference.narrow import Queries
 from geomgen.interference.result import PairResult
 from geomgen.interference.grid import FINE_DEG
-from geomgen.interference.tolerance import ABS_TOL_MM, statement
+from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, statement
+
+FLOOR_EPS_MM = 1e-9
+"""Rounding allowed when a certificate is compared with the floor the guarantee sets."""
 
 
 def tolerance_statement() -> str:
@@ -35,17 +38,48 @@ def pair_entry(r: PairResult) -> dict:
     return d
 
 
+def short_certificates(results: list[PairResult]) -> list[dict]:
+    """The clear pairs whose certified minimum lies more than the tolerance below their
+    measured clearance: {a, b, min_clearance_mm, certified_min_clearance_mm, floor_mm}
+    each, in the pairs' order (the floor is the lowest certificate the guarantee allows)."""
+    out = []
+    for r in results:
+        if r.collides or r.certified_min_mm is None:
+            continue
+        floor = certified_floor(r.min_clearance_mm)
+        if r.certified_min_mm < floor - FLOOR_EPS_MM:
+            out.append({"a": r.a, "b": r.b, "min_clearance_mm": r.min_clearance_mm,
+                        "certified_min_clearance_mm": r.certified_min_mm, "floor_mm": floor})
+    return out
+
+
+def short_warnings(short: list[dict]) -> list[str]:
+    """One warning per pair whose certificate falls short of the tolerance (report and CLI)."""
+    return [f"the sweep could not certify {s['a']} x {s['b']} to {tolerance_statement()}: measured "
+            f"{s['min_clearance_mm']:.4f} mm, certified only {s['certified_min_clearance_mm']:.4f} mm "
+            f"(the guarantee needs {s['floor_mm']:.4f} mm); it may come that close" for s in short]
+
+
 def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
-    """The ``interference`` block of report.json."""
+    """The ``interference`` block of report.json.  ``stats.all_clear_pairs_certified`` is
+    true only when every clear pair's certificate lies within the tolerance of its
+    measured clearance; the pairs whose certificate does not are in
+    ``stats.uncertified_pairs`` (``short_certificates``)."""
     step = float(np.min(np.diff(phases_deg))) if len(phases_deg) > 1 else 0.0
     total = Queries()
     for r in results:
         total.add(r.queries)
     certified = [r.certified_min_mm for r in results if r.certified_min_mm is not None]
+    short = short_certificates(results)
     guarantee = (f"Guarantee: no pair reported clear comes closer at any phase of the cycle (or of its "
                  f"window) than its certified minimum, which lies at most {tolerance_statement()} below "
                  f"its reported clearance, and every collision is reported, its ends located to "
                  f"{FINE_DEG:g} deg.")
+    if short:
+        names = ", ".join(f"{s['a']} x {s['b']}" for s in short)
+        guarantee += (f" Not kept for {len(short)} pair{'s' if len(short) > 1 else ''}: {names}. Their "
+                      f"certified minimum lies further below the measured clearance than that: they are "
+                      f"certified only to the figure in the table.")
     return {
         "collides": any(r.collides for r in results),
         "min_clearance_mm": min((r.min_clearance_mm for r in results), default=math.inf),
@@ -58,7 +92,8 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
                   "refined_to_mm": ABS_TOL_MM,
                   "fine_step_deg": FINE_DEG,
                   "certified_min_clearance_mm": min(certified, default=math.inf),
-                  "all_clear_pairs_certified": all(c >= 0.0 for c in certified),
+                  "all_clear_pairs_certified": not short,
+                  "uncertified_pairs": short,
                   "guarantee": guarantee},
     }
 

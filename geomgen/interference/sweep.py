@@ -67,6 +67,10 @@ COVER = 16
 """After the walk, every COVER-th sampling phase is measured unless its box bound rules it out."""
 TIGHTEN_BUDGET = 400
 """Distance queries a pair may spend raising its certificate to the tolerance."""
+FALLBACK_BUDGET = 1600
+"""Further distance queries a pair may spend when, after ``TIGHTEN_BUDGET``, its certificate
+still lies below the guarantee's floor (``tolerance.certified_floor``); a pair still short
+after them is named in the report as not certified to the tolerance."""
 SCAN_BUDGET = 16
 """Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
@@ -229,6 +233,8 @@ class _Pair:
         # in mesh; two plates apart otherwise go to FCL (GEOS is slow on a gear in a ring)
         flat = pair.kind == "mesh" or planar.is_prism(self.a.part) != planar.is_prism(self.b.part)
         self.prism = grid.prism_pair(self.a, self.b, float(dz[0])) if flat and not self.moving_z else None
+        # how much a distance measured in 2D may overstate the parts' (``planar.PrismPair.slack``)
+        self.slack = self.prism.slack if self.prism is not None else 0.0
         self.flat_misses = 0
 
     def evaluated(self) -> int:
@@ -432,7 +438,8 @@ def _verdict(pair: PairSpec, pc: "_Pair", grid: Grid) -> PairResult:
         return _colliding_result(pc, ranges)
     if not pc.exact:                    # never near enough to ask: measure where nearest
         pc.distance(min(nodes, key=lambda n: (n[1], n[0]))[0])
-    certified = _refine(pc, nodes, S, w0)
+    # the distances measured in 2D may overstate the parts' by the slack: so may the bounds
+    certified = _refine(pc, nodes, S, w0) - pc.slack
     best = min(pc.exact, key=lambda i: (pc.exact[i], i))
     if certified < certified_floor(pc.exact[best]):
         # the motion bound alone cannot certify a part this fast to the tolerance: the 2D
@@ -690,7 +697,8 @@ def _refine(pc: _Pair, walked: list[Node], S: np.ndarray, w0: int) -> float:
 def _tighten(pc: _Pair, nodes: list[Node], b: list[float], S: np.ndarray, w0: int) -> float:
     """Raise every interval's certified bound to ``tolerance.certified_goal`` of the
     smallest clearance measured: first by the ring bound at each of its fine nodes, then
-    by halving it with a distance query (``TIGHTEN_BUDGET`` queries at most), weakest first.
+    by halving it with a distance query (``TIGHTEN_BUDGET`` queries, and ``FALLBACK_BUDGET``
+    more while it stays below the guarantee's floor), weakest first.
 
     Args:
         nodes: the checked nodes, in order; b: the bound over each interval between them.
@@ -710,7 +718,7 @@ def _tighten(pc: _Pair, nodes: list[Node], b: list[float], S: np.ndarray, w0: in
     spent = 0
     while heap:
         bound, u, v, densed = heap[0]
-        if bound >= certified_goal(best):
+        if bound >= certified_goal(best) + pc.slack:
             break
         heapq.heappop(heap)
         i, j = u[0], v[0]
@@ -718,7 +726,8 @@ def _tighten(pc: _Pair, nodes: list[Node], b: list[float], S: np.ndarray, w0: in
             ring = planar_walk.chain(pc.dense_bound(i, j), segments[i - w0:j - w0])
             heapq.heappush(heap, (max(bound, ring), u, v, True))
             continue
-        if j - i <= 1 or spent >= TIGHTEN_BUDGET:
+        if j - i <= 1 or (spent >= TIGHTEN_BUDGET and (bound >= certified_floor(best) + pc.slack
+                                                      or spent >= TIGHTEN_BUDGET + FALLBACK_BUDGET)):
             final.append(bound)                   # as far as it goes
             continue
         mid = (i + j) // 2

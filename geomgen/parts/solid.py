@@ -119,9 +119,12 @@ def cylinder_x(radius: float, x0: float, x1: float, tol: float, *, z: float = 0.
 
 
 def to_manifold(part: Part) -> m3d.Manifold:
-    """The part's mesh back as a manifold3d solid (for booleans on placed parts)."""
-    mesh = m3d.Mesh(vert_properties=np.asarray(part.vertices, dtype=np.float32),
-                    tri_verts=np.asarray(part.faces, dtype=np.uint32))
+    """The part's mesh back as a manifold3d solid (for booleans on placed parts), in float64
+    (``Mesh64``): a float32 cast moves a vertex 450 mm out by about 1e-5 mm, enough to make
+    outlines that should coincide cross (``planar.prism_pair``)."""
+    # fresh writable copies: manifold3d 3.x does not take read-only arrays
+    mesh = m3d.Mesh64(vert_properties=np.array(part.vertices, dtype=np.float64, order="C"),
+                      tri_verts=np.array(part.faces, dtype=np.uint64, order="C"))
     return m3d.Manifold(mesh)
 
 
