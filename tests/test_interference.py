@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from geomgen.interference.motion_bound import bounding_circle, cumulative, segment_bounds
-from geomgen.interference.sweep import REFINE_BUDGET, SCAN_BUDGET, sweep
+from geomgen.interference.advancement import REFINE_BUDGET, SCAN_BUDGET
+from geomgen.interference.sweep import sweep
 from geomgen.interference.tolerance import certified_floor
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold

@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import json
 import re
+import sys
 import tomllib
 from dataclasses import replace
 from importlib import metadata
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +17,7 @@ from packaging.requirements import Requirement
 
 from conftest import ROOT, TEMPLATES
 from geomgen import cli
-from geomgen.interference import planar, sweep as sweep_module
+from geomgen.interference import advancement, planar
 from geomgen.interference.sweep import sweep
 from geomgen.interference.tolerance import certified_floor
 from geomgen.mechanisms.assembly import Assembly
@@ -42,9 +44,10 @@ def test_the_lock_pins_every_dependency_within_the_ranges_with_hashes():
         assert spec.specifier.contains(locked[name], prereleases=True), (spec, locked[name])
     text = (ROOT / "requirements.lock").read_text()
     assert text.count("--hash=sha256:") >= len(locked)
-    # what the suite runs with is what the lock pins
-    for name in ("numpy", "manifold3d", "shapely", "python-fcl", "trimesh"):
-        assert metadata.version(name) == locked[name], name
+    if Path(sys.prefix).resolve() == (ROOT / ".venv").resolve():
+        # make's venv runs the suite with what the lock pins (test-lowest and test-newest do not)
+        for name in ("numpy", "manifold3d", "shapely", "python-fcl", "trimesh"):
+            assert metadata.version(name) == locked[name], name
 
 
 def _pair_alone(asm: Assembly, a: str, b: str, parts=None):
@@ -97,8 +100,8 @@ def test_a_pair_that_cannot_be_tightened_is_named_and_the_flag_is_false(tmp_path
     # no budget to raise a certificate after the walk: the walk's own steps leave the far pairs
     # certified to about half their clearance, which the guarantee does not allow
     for name in ("TIGHTEN_BUDGET", "FALLBACK_BUDGET", "REFINE_BUDGET", "SCAN_BUDGET"):
-        monkeypatch.setattr(sweep_module, name, 0)
-    monkeypatch.setattr(sweep_module, "COVER", 10**6)
+        monkeypatch.setattr(advancement, name, 0)
+    monkeypatch.setattr(advancement, "COVER", 10**6)
     out = tmp_path / "pickup"
     code = cli.main(["check", str(TEMPLATES / "pickup.toml"), "--out", str(out), "--step", "5", "-q"])
     assert code == 1                                    # the published set's push into the tray

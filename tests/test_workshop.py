@@ -354,8 +354,9 @@ def test_step_gear_flanks_are_b_splines_within_the_tolerance():
     kinds = Counter()
     worst = 0.0
     explorer = TopExp_Explorer(contour_wire(coarse), TopAbs_EDGE)
+    as_edge = getattr(TopoDS, "Edge", None) or TopoDS.Edge_s      # OCP 8, OCP 7
     while explorer.More():
-        curve = BRepAdaptor_Curve(TopoDS.Edge(explorer.Current()))
+        curve = BRepAdaptor_Curve(as_edge(explorer.Current()))
         kinds[curve.GetType()] += 1
         for u in np.linspace(curve.FirstParameter(), curve.LastParameter(), 9):
             p = curve.Value(float(u))

@@ -44,7 +44,9 @@ def _same(values: dict[str, Any]) -> str:
 
 def make_runner(*, workers: int, scheduler: str | None) -> Runner:
     """A Dask runner when a scheduler is named (``local`` starts one on 127.0.0.1), else a pool."""
-    return DaskRunner(scheduler, workers) if scheduler else PoolRunner(workers)
+    if scheduler:
+        return DaskRunner(scheduler, workers)
+    return PoolRunner(workers)
 
 
 def run_study(study: Study, out_dir: Path, *, workers: int, scheduler: str | None = None, resume: bool = False,

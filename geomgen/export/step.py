@@ -23,8 +23,12 @@ from OCP.IFSelect import IFSelect_RetDone
 from OCP.Interface import Interface_Static
 from OCP.STEPCAFControl import STEPCAFControl_Writer
 from OCP.STEPControl import STEPControl_AsIs
-from OCP.collections import HArray1_gp_Pnt as TColgp_HArray1OfPnt
-from OCP.collections import List_TopoDS_Shape as TopTools_ListOfShape
+try:                      # OCP 8 binds OpenCascade's collections in one module
+    from OCP.collections import HArray1_gp_Pnt as TColgp_HArray1OfPnt
+    from OCP.collections import List_TopoDS_Shape as TopTools_ListOfShape
+except ImportError:       # OCP 7.x, under their own packages
+    from OCP.TColgp import TColgp_HArray1OfPnt
+    from OCP.TopTools import TopTools_ListOfShape
 from OCP.TCollection import TCollection_ExtendedString
 from OCP.TDataStd import TDataStd_Name
 from OCP.TDocStd import TDocStd_Document

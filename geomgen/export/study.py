@@ -145,11 +145,11 @@ def write_pareto(study: Study, rows: dict[int, dict[str, Any]], path: Path) -> N
             v = r["objectives"][0] if objs else r["min_clearance_mm"]
             return None if v is None else (float(r["id"]), v)
         xlabel, ylabel = "candidate", objs[0].key if objs else "min_clearance_mm"
-    for feasible, style in ((False, dict(marker="x", color="0.6", label="infeasible")),
-                            (True, dict(marker="o", color="tab:blue", label="feasible"))):
+    for feasible, marker, color, label in ((False, "x", "0.6", "infeasible"), (True, "o", "tab:blue", "feasible")):
         pts = [p for r in cands if r["feasible"] == feasible for p in [xy(r)] if p is not None]
         if pts:
-            ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=18, linestyle="none", **style)  # type: ignore[arg-type]
+            ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=18, marker=marker, color=color,
+                       label=label)
     front = [p for r in front_rows(study, rows) for p in [xy(r)] if p is not None]
     if len(objs) >= 2 and front:
         ax.plot([p[0] for p in front], [p[1] for p in front], "o-", color="tab:red", lw=1.5, ms=10,

@@ -18,6 +18,7 @@ from geomgen.export.gltf import visible
 from geomgen.export.oserrors import from_message, quiet
 
 from geomgen.mechanisms.assembly import Assembly
+from geomgen.parts.solid import Part
 
 _PRIM_NAME = re.compile(r"[^A-Za-z0-9_]")
 
@@ -81,23 +82,7 @@ def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None
         else:
             t_op.Set(Gf.Vec3d(*map(float, pose.translate[0])))
             r_op.Set(float(pose.rotate_z[0]))
-        # named after the part, so importers that fold the Xform into one object keep the name
-        mesh = UsdGeom.Mesh.Define(stage, f"{ppath}/{ppath.rsplit('/', 1)[1]}_mesh")
-        pts = np.ascontiguousarray(part.vertices, dtype=np.float32)
-        mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(pts))
-        mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(part.faces), 3, dtype=np.int32)))
-        mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(
-            np.ascontiguousarray(part.faces.ravel(), dtype=np.int32)))
-        mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
-        # flat faces: face-varying normals, so viewers do not smooth across sharp edges
-        mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.repeat(_face_normals(pts, part.faces), 3, axis=0)))
-        mesh.SetNormalsInterpolation(UsdGeom.Tokens.faceVarying)
-        mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
-        color = colliding.get(part.name, part.color)
-        mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*color)]))
-        mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
+        mesh = _define_mesh(stage, ppath, part, colliding.get(part.name, part.color))
         if animated and windows and part.name in windows:
             vis = xf.CreateVisibilityAttr()
             for i, shown in enumerate(visible(ph, windows[part.name])):
@@ -105,22 +90,49 @@ def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None
         if part.name in colliding:
             mesh.GetPrim().SetCustomDataByKey("geomgen:collides", True)
     if markers:
-        UsdGeom.Scope.Define(stage, f"/{assembly.mechanism}/collisions")
-        for k, mk in enumerate(markers, start=1):
-            sphere = UsdGeom.Sphere.Define(stage, f"/{assembly.mechanism}/collisions/collision_{k}")
-            sphere.CreateRadiusAttr(6.0)
-            sphere.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(-6, -6, -6), Gf.Vec3f(6, 6, 6)]))
-            sphere.AddTranslateOp().Set(Gf.Vec3d(*map(float, mk["point"])))
-            sphere.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(1.0, 0.0, 0.0)]))
-            prim = sphere.GetPrim()
-            prim.SetCustomDataByKey("geomgen:pair", mk["name"])
-            prim.SetCustomDataByKey("geomgen:phase_deg", float(mk["phase_deg"]))
-            if animated:
-                vis = sphere.CreateVisibilityAttr()
-                i = int(mk["index"])
-                for t in sorted({0, max(i - 1, 0), i, min(i + 1, len(ph) - 1), len(ph) - 1}):
-                    vis.Set(UsdGeom.Tokens.inherited if t == i else UsdGeom.Tokens.invisible, Usd.TimeCode(t))
+        _add_markers(stage, assembly.mechanism, markers, len(ph) if animated else 0)
     return stage
+
+
+def _define_mesh(stage: Usd.Stage, ppath: str, part: Part, color: tuple[float, float, float]) -> UsdGeom.Mesh:
+    """The part's Mesh under its Xform at ``ppath``: flat-shaded triangles, extent, display colour."""
+    # named after the part, so importers that fold the Xform into one object keep the name
+    mesh = UsdGeom.Mesh.Define(stage, f"{ppath}/{ppath.rsplit('/', 1)[1]}_mesh")
+    pts = np.ascontiguousarray(part.vertices, dtype=np.float32)
+    mesh.CreatePointsAttr(Vt.Vec3fArray.FromNumpy(pts))
+    mesh.CreateFaceVertexCountsAttr(Vt.IntArray.FromNumpy(np.full(len(part.faces), 3, dtype=np.int32)))
+    mesh.CreateFaceVertexIndicesAttr(Vt.IntArray.FromNumpy(
+        np.ascontiguousarray(part.faces.ravel(), dtype=np.int32)))
+    mesh.CreateSubdivisionSchemeAttr(UsdGeom.Tokens.none)
+    # flat faces: face-varying normals, so viewers do not smooth across sharp edges
+    mesh.CreateNormalsAttr(Vt.Vec3fArray.FromNumpy(np.repeat(_face_normals(pts, part.faces), 3, axis=0)))
+    mesh.SetNormalsInterpolation(UsdGeom.Tokens.faceVarying)
+    mesh.CreateOrientationAttr(UsdGeom.Tokens.rightHanded)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    mesh.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(*map(float, lo)), Gf.Vec3f(*map(float, hi))]))
+    mesh.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(*color)]))
+    mesh.GetPrim().SetCustomDataByKey("geomgen:part", part.name)
+    return mesh
+
+
+def _add_markers(stage: Usd.Stage, mechanism: str, markers: list[dict], frames: int) -> None:
+    """A red sphere per marker under ``/<mechanism>/collisions``, shown only at its time code
+    when the stage is animated over ``frames`` time codes (0: a still stage)."""
+    UsdGeom.Scope.Define(stage, f"/{mechanism}/collisions")
+    for k, mk in enumerate(markers, start=1):
+        sphere = UsdGeom.Sphere.Define(stage, f"/{mechanism}/collisions/collision_{k}")
+        sphere.CreateRadiusAttr(6.0)
+        sphere.CreateExtentAttr(Vt.Vec3fArray([Gf.Vec3f(-6, -6, -6), Gf.Vec3f(6, 6, 6)]))
+        sphere.AddTranslateOp().Set(Gf.Vec3d(*map(float, mk["point"])))
+        sphere.CreateDisplayColorAttr(Vt.Vec3fArray([Gf.Vec3f(1.0, 0.0, 0.0)]))
+        prim = sphere.GetPrim()
+        prim.SetCustomDataByKey("geomgen:pair", mk["name"])
+        prim.SetCustomDataByKey("geomgen:phase_deg", float(mk["phase_deg"]))
+        if frames:
+            vis = sphere.CreateVisibilityAttr()
+            i = int(mk["index"])
+            for t in sorted({0, max(i - 1, 0), i, min(i + 1, frames - 1), frames - 1}):
+                vis.Set(UsdGeom.Tokens.inherited if t == i else UsdGeom.Tokens.invisible, Usd.TimeCode(t))
 
 
 def _face_normals(pts: np.ndarray, faces: np.ndarray) -> np.ndarray:

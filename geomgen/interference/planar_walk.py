@@ -9,7 +9,7 @@ certified tolerance of the smallest distance found (``certified_goal``).  Interv
 cheap box bound already lies above that are never evaluated.
 
 A pair whose outlines overlap at the first phase, or whose bound falls to zero anywhere,
-is left to the general walk (``sweep._walk``), which finds and locates collisions.
+is left to the general walk (``advancement.walk``), which finds and locates collisions.
 """
 
 from __future__ import annotations
