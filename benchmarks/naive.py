@@ -2,15 +2,15 @@
 
 Run: .venv/bin/python benchmarks/naive.py [--step DEG] [--templates a,b] [--repeat N]
 
-For each template, in this one process and on one core each:
+For each template, in this one process:
 
-* the certified sweep (``geomgen.interference.sweep``, one worker) at the template's step,
-  best of N;
+* the certified sweep (``geomgen.interference.sweep``) at the template's step, best of N,
+  on one worker (like for like) and on one per core (as ``generate`` runs it);
 * the naive sweep over the same pairs, parts and poses: one ``fcl.BVHModel`` per part,
   and at every phase ``step`` deg apart (over the pair's window, if it has one) an
   ``fcl.distance`` query per pair, the minimum over the phases kept (best of N).
 
-It prints both times and their ratio (target >= 25 on the seed meter and the planter), and
+It prints the times and the ratios (target >= 25 on the seed meter and the planter), and
 the largest amount by which the naive minimum lies below the certified one, which the
 certificate forbids on a clear pair (the naive sweep sees only its samples, so it can miss
 a minimum between them, never find one below the certificate).  No figure is asserted.
@@ -27,7 +27,7 @@ import numpy as np
 
 from geomgen.interference.sweep import sweep
 from geomgen.params import load_params
-from geomgen.pipeline import build
+from geomgen.pipeline import build, sweep_workers
 
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 
@@ -80,20 +80,22 @@ def main() -> None:
     ap.add_argument("--templates", default="seedmeter,planter,pickup")
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    print(f"\n| template | pairs | certified sweep, 1 worker (s) | raw FCL every {args.step:g} deg (s) "
-          "| naive / certified | naive below certified (mm) |")
-    print("|---|---|---|---|---|---|")
+    cores = sweep_workers()
+    print(f"\n| template | pairs | certified, 1 worker (s) | certified, {cores} workers (s) "
+          f"| raw FCL every {args.step:g} deg (s) | naive / certified, 1 worker | naive / certified, {cores} workers "
+          "| naive below certified (mm) |")
+    print("|---|---|---|---|---|---|---|---|")
     for name in args.templates.split(","):
         params = load_params(TEMPLATES / f"{name}.toml")
         assembly = build(params)
         phases = np.arange(0.0, assembly.cycle_deg - 1e-9, params.output.sweep_step)
-        ours_s, results = _best_of(lambda a=assembly, ph=phases: sweep(a, ph, workers=1), args.repeat)
+        one_s, results = _best_of(lambda a=assembly, ph=phases: sweep(a, ph, workers=1), args.repeat)
+        all_s, _ = _best_of(lambda a=assembly, ph=phases: sweep(a, ph, workers=cores), args.repeat)
         naive_s, naive = _best_of(lambda a=assembly: naive_sweep(a, args.step), args.repeat)
         below = max((r.certified_min_mm - naive[(r.a, r.b)] for r in results
                      if not r.collides and r.certified_min_mm is not None), default=0.0)
-        print(f"| {name} | {len(assembly.pairs)} | {ours_s:.2f} | {naive_s:.2f} | {naive_s / ours_s:.1f} "
-              f"| {max(below, 0.0):.4f} |", flush=True)
-
+        print(f"| {name} | {len(assembly.pairs)} | {one_s:.2f} | {all_s:.2f} | {naive_s:.2f} | {naive_s / one_s:.1f} "
+              f"| {naive_s / all_s:.1f} | {max(below, 0.0):.4f} |", flush=True)
 
 if __name__ == "__main__":
     main()

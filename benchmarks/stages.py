@@ -4,9 +4,8 @@ Run: .venv/bin/python benchmarks/stages.py [--repeat N] [--step DEG] [--template
 
 First, the sweep against building the parts and writing today's exports, from the run's
 own stage timings (``geomgen.timings``, as ``generate --timings`` writes them): the
-median of N ``generate --timings`` runs in fresh processes, the sweep on its default
-worker processes; the target is a
-ratio of at most 1.  Then, for each template, each stage's median wall time, its share
+best of N ``generate --timings`` runs in fresh processes (each figure its own least), the
+sweep on its default worker processes; the target is a ratio of at most 1.  Then, for each template, each stage's median wall time, its share
 of the whole run measured in the same process (the baseline), and the new workshop
 stages as multiples of today's exports (STL + DXF + USD), so the figures compare across
 machines.
@@ -73,9 +72,9 @@ def _one_run(path: Path, step: float, tmp: Path) -> tuple[dict[str, float], int]
 
 
 def sweep_budget(names: list[str], repeat: int, step: float | None) -> None:
-    """The table of the sweep against the baseline stages: medians of ``repeat`` runs of
+    """The table of the sweep against the baseline stages: the best of ``repeat`` runs of
     ``geomgen generate --timings`` in fresh processes, as a user runs it."""
-    print(f"sweep against {' + '.join(BASELINE)} (`generate --timings`, median of {repeat})")
+    print(f"sweep against {' + '.join(BASELINE)} (`generate --timings`, best of {repeat})")
     print("| template | sweep (s) | baseline (s) | sweep / baseline |")
     print("|---|---|---|---|")
     exe = [sys.executable, "-m", "geomgen"]
@@ -92,7 +91,7 @@ def sweep_budget(names: list[str], repeat: int, step: float | None) -> None:
                 stages = json.loads(timings.read_text())["stages_s"]
                 sweeps.append(stages["sweep"])
                 bases.append(baseline_s(stages))
-        sw, base = statistics.median(sweeps), statistics.median(bases)
+        sw, base = min(sweeps), min(bases)
         print(f"| {name} | {sw:.2f} | {base:.2f} | {sw / base:.2f} |", flush=True)
 
 

@@ -399,13 +399,14 @@ def refine(pc: PairState, walked: list[Node], S: np.ndarray, w0: int) -> float:
                   if lo <= i and i not in pc.exact])
     nodes = merged()
     # then the sampling phases where the certificate is weakest (and the box bound allows better)
-    b, at = bounds(), [n[0] for n in nodes]
-    scan = []
-    for i in range(lo - lo % g.k + (g.k if lo % g.k else 0), hi + 1, g.k):
-        if i not in pc.exact:
-            t = min(max(int(np.searchsorted(at, i)) - 1, 0), len(b) - 1)
-            scan.append((max(pc.bound(i), b[t]), i))
-    measure(pc, scan, SCAN_BUDGET)
+    b, at = bounds(), np.array([n[0] for n in nodes])
+    idx = np.array([i for i in range(lo - lo % g.k + (g.k if lo % g.k else 0), hi + 1, g.k) if i not in pc.exact],
+                   dtype=int)
+    if len(idx):
+        within = np.asarray(b)[np.clip(np.searchsorted(at, idx) - 1, 0, len(b) - 1)]
+        box = np.array([pc.bound(int(i)) for i in idx]) if idx[-1] // g.k >= len(g.phases) else \
+            pc.coarse_bound[idx // g.k]
+        measure(pc, list(zip(np.maximum(box, within).tolist(), idx.tolist())), SCAN_BUDGET)
     nodes = merged()
 
     b = bounds()

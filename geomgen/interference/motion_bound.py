@@ -43,18 +43,24 @@ def bounding_circle(vertices: np.ndarray) -> tuple[np.ndarray, float]:
 def _chords(pa: Poses, pb: Poses, centre: np.ndarray, rho: float) -> np.ndarray:
     """(n - 1,) displacement bound of the points of a, seen from b, over each segment,
     with the arc margin."""
-    ta, tb = np.radians(pa.rotate_z), np.radians(pb.rotate_z)
     (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
     # a's bounding centre in the machine frame, then in b's frame
-    wx = ca * centre[0] - sa * centre[1] + (pa.translate[:, 0] - pb.translate[:, 0])
-    wy = sa * centre[0] + ca * centre[1] + (pa.translate[:, 1] - pb.translate[:, 1])
+    t = pa.translate - pb.translate
+    wx = ca * centre[0] - sa * centre[1] + t[:, 0]
+    wy = sa * centre[0] + ca * centre[1] + t[:, 1]
     dx = np.diff(cb * wx + sb * wy)
     dy = np.diff(cb * wy - sb * wx)
-    dz = np.diff(pa.translate[:, 2] - pb.translate[:, 2])
-    turn = np.diff(ta - tb)
-    turn = np.abs((turn + np.pi) % (2.0 * np.pi) - np.pi)
+    dz = np.diff(t[:, 2])
+    turn = np.abs(np.diff(np.radians(pa.rotate_z - pb.rotate_z)))
+    if turn.max(initial=0.0) > np.pi:             # a turn recorded across +-180 deg: the short way
+        turn = np.abs((turn + np.pi) % (2.0 * np.pi) - np.pi)
     length = np.sqrt(dx * dx + dy * dy + dz * dz)
-    return (length + rho * turn) * (1.0 + arc_margin(dx, dy, dz, length))
+    margin = arc_margin(dx, dy, dz, length)
+    margin += 1.0
+    out = rho * turn
+    out += length
+    out *= margin
+    return out
 
 
 def arc_margin(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray, length: np.ndarray) -> np.ndarray:
@@ -73,7 +79,8 @@ def arc_margin(dx: np.ndarray, dy: np.ndarray, dz: np.ndarray, length: np.ndarra
         ok = den > 1e-18
         one_minus_cos[1:-1] = np.where(ok, 1.0 - dot / np.where(ok, den, 1.0), 0.0)
     worst = np.maximum(one_minus_cos[:-1], one_minus_cos[1:])
-    return np.maximum(ARC_MARGIN, np.pi ** 2 / 24.0 * worst)
+    worst *= np.pi ** 2 / 24.0
+    return np.maximum(worst, ARC_MARGIN, out=worst)
 
 
 def chords(p: Poses, frame: Poses, circle: tuple[np.ndarray, float]) -> np.ndarray:
@@ -150,5 +157,5 @@ def furthest_node(S: np.ndarray, i: int, allowance: float, last: int) -> int:
     """
     if i >= last:
         raise ValueError("the walk is already at its last node")
-    j = int(np.searchsorted(S, S[i] + allowance, side="right")) - 1
+    j = int(S.searchsorted(S[i] + allowance, side="right")) - 1
     return min(max(j, i + 1), last)

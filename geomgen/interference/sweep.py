@@ -36,6 +36,7 @@ from dataclasses import replace
 from typing import Callable
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
 from geomgen.interference.advancement import PairState, refine, refine_tolerance, walk
@@ -66,6 +67,13 @@ def sweep(assembly: Assembly, phases_deg: np.ndarray, *,
     Raises:
         ValueError: the phases are not evenly spaced.
     """
+    # BLAS on one thread: the products here are small, and a second thread spinning beside
+    # a forked worker (or any other busy process) made the sweep 1.5 times slower
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _sweep(assembly, phases_deg, progress=progress, workers=workers)
+
+
+def _sweep(assembly: Assembly, phases_deg: np.ndarray, *, progress: Progress, workers: int) -> list[PairResult]:
     phases = np.asarray(phases_deg, dtype=float)
     names = {n for pr in assembly.pairs for n in (pr.a, pr.b)}
     bodies = make_bodies(assembly, names)
@@ -114,6 +122,13 @@ def _sweep_pairs(pairs: list[PairSpec], bodies: dict[str, Body], grid: "Grid", *
             if k % 5 == 0:
                 progress(f"interference {k}/{len(pairs)} pairs swept ({total} in all)")
         return done
+    # what every worker would otherwise build for itself: the FCL geometry of each mesh and
+    # each part's motion bound seen from each frame
+    for pair in pairs:
+        for name in (pair.a, pair.b):
+            _ = bodies[name].geom
+            for f in range(len(grid.frames)):
+                grid.chords(name, f)
     _FORKED = (pairs, bodies, grid)
     # the pairs of the largest meshes first, so that the workers finish together
     order = sorted(range(len(pairs)), key=lambda i: (-(len(bodies[pairs[i].a].part.vertices)
