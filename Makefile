@@ -36,6 +36,7 @@ test: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/stages.py
 	$(BIN)/python benchmarks/sweep.py
+	$(BIN)/python benchmarks/naive.py
 	$(BIN)/python benchmarks/explore.py
 
 lock: $(STAMP)

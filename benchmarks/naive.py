@@ -1,6 +1,6 @@
 """The certified sweep against the sweep a user would write: raw FCL at a fixed 1 deg.
 
-Run: .venv/bin/python benchmarks/naive.py [--step DEG] [--templates a,b] [--repeat N]
+Run: .venv/bin/python benchmarks/naive.py [--step DEG] [--templates a,b] [--repeat N] [--naive-repeat N]
 
 For each template, in this one process:
 
@@ -8,7 +8,8 @@ For each template, in this one process:
   on one worker (like for like) and on one per core (as ``generate`` runs it);
 * the naive sweep over the same pairs, parts and poses: one ``fcl.BVHModel`` per part,
   and at every phase ``step`` deg apart (over the pair's window, if it has one) an
-  ``fcl.distance`` query per pair, the minimum over the phases kept (best of N).
+  ``fcl.distance`` query per pair, the minimum over the phases kept (best of
+  ``--naive-repeat``, default 1: it takes a minute or more).
 
 It prints the times and the ratios (target >= 25 on the seed meter and the planter), and
 the largest amount by which the naive minimum lies below the certified one, which the
@@ -79,6 +80,7 @@ def main() -> None:
     ap.add_argument("--step", type=float, default=1.0, help="the naive sweep's step, deg")
     ap.add_argument("--templates", default="seedmeter,planter,pickup")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--naive-repeat", type=int, default=1)
     args = ap.parse_args()
     cores = sweep_workers()
     print(f"\n| template | pairs | certified, 1 worker (s) | certified, {cores} workers (s) "
@@ -91,7 +93,7 @@ def main() -> None:
         phases = np.arange(0.0, assembly.cycle_deg - 1e-9, params.output.sweep_step)
         one_s, results = _best_of(lambda a=assembly, ph=phases: sweep(a, ph, workers=1), args.repeat)
         all_s, _ = _best_of(lambda a=assembly, ph=phases: sweep(a, ph, workers=cores), args.repeat)
-        naive_s, naive = _best_of(lambda a=assembly: naive_sweep(a, args.step), args.repeat)
+        naive_s, naive = _best_of(lambda a=assembly: naive_sweep(a, args.step), args.naive_repeat)
         below = max((r.certified_min_mm - naive[(r.a, r.b)] for r in results
                      if not r.collides and r.certified_min_mm is not None), default=0.0)
         print(f"| {name} | {len(assembly.pairs)} | {one_s:.2f} | {all_s:.2f} | {naive_s:.2f} | {naive_s / one_s:.1f} "

@@ -3,12 +3,12 @@
 Run: .venv/bin/python benchmarks/stages.py [--repeat N] [--step DEG] [--templates a,b]
 
 First, the sweep against building the parts and writing today's exports, from the run's
-own stage timings (``geomgen.timings``, as ``generate --timings`` writes them): the
-best of N ``generate --timings`` runs in fresh processes (each figure its own least), the
-sweep on its default worker processes; the target is a ratio of at most 1.  Then, for each template, each stage's median wall time, its share
-of the whole run measured in the same process (the baseline), and the new workshop
-stages as multiples of today's exports (STL + DXF + USD), so the figures compare across
-machines.
+own stage timings (``geomgen.timings``, as ``generate --timings`` writes them): the best
+of N ``generate --timings`` runs in fresh processes (each figure its own least), the
+sweep on its default worker processes; the target is a ratio of at most 1.  Then, for
+each template, each stage's median wall time, its share of the whole run measured in the
+same process (the baseline), and the new workshop stages as multiples of today's exports
+(STL + DXF + USD), so the figures compare across machines.
 """
 
 from __future__ import annotations

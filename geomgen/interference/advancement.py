@@ -106,6 +106,9 @@ class PairState:
         self.prism = grid.prism_pair(self.a, self.b, float(dz[0])) if flat and not self.moving_z else None
         # how much a distance measured in 2D may overstate the parts' (``planar.PrismPair.slack``)
         self.slack = self.prism.slack if self.prism is not None else 0.0
+        # a lower bound (mm) on the parts' distance over the whole range, known before the
+        # general walk (the 2D walk's certificate where its verdict could not stand)
+        self.floor = -math.inf
         self.flat_misses = 0
 
     def evaluated(self) -> int:
@@ -454,8 +457,9 @@ def tighten(pc: PairState, nodes: list[Node], b: list[float], S: np.ndarray, w0:
     pc.dense_setup(lo, hi, math.inf)
     segments = np.diff(S)
     best = min(pc.exact[n[0]] for n in nodes if n[0] in pc.exact)
-    # (bound, first node, last node, ring bound taken)
-    heap = [(b[t], nodes[t], nodes[t + 1], False) for t in range(len(b))]
+    # (bound, first node, last node, ring bound taken); no interval lies below the floor
+    raised = pc.floor + pc.slack
+    heap = [(max(b[t], raised), nodes[t], nodes[t + 1], False) for t in range(len(b))]
     heapq.heapify(heap)
     final: list[float] = []
     spent = 0
@@ -481,8 +485,8 @@ def tighten(pc: PairState, nodes: list[Node], b: list[float], S: np.ndarray, w0:
             break
         best = min(best, d)
         m = (mid, d, pc.overlap_value(mid, d))
-        heapq.heappush(heap, (certified_between(pc, u, m, S[mid - w0] - S[i - w0]), u, m, False))
-        heapq.heappush(heap, (certified_between(pc, m, v, S[j - w0] - S[mid - w0]), m, v, False))
+        heapq.heappush(heap, (max(certified_between(pc, u, m, S[mid - w0] - S[i - w0]), raised), u, m, False))
+        heapq.heappush(heap, (max(certified_between(pc, m, v, S[j - w0] - S[mid - w0]), raised), m, v, False))
     return float(min(final + [h[0] for h in heap]))
 
 

@@ -219,7 +219,7 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
     if not pc.exact:                    # never near enough to ask: measure where nearest
         pc.distance(min(nodes, key=lambda n: (n[1], n[0]))[0])
     # the distances measured in 2D may overstate the parts' by the slack: so may the bounds
-    certified = refine(pc, nodes, S, w0) - pc.slack
+    certified = max(refine(pc, nodes, S, w0) - pc.slack, min(pc.floor, min(pc.exact.values())))
     best = min(pc.exact, key=lambda i: (pc.exact[i], i))
     if certified < certified_floor(pc.exact[best]):
         # the motion bound alone cannot certify a part this fast to the tolerance: the 2D
@@ -244,6 +244,8 @@ def _planar(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> Pa
     if walked is None:
         return None
     found, mdl = walked
+    # whatever else is left to do, the 2D bound holds for the parts' distance over the range
+    pc.floor = max(pc.floor, found.certified)
     d, node = found.best, found.node
     if not mdl.exact:
         # the 2D distance is a bound: the parts' own distance where it dips deepest
