@@ -97,7 +97,8 @@ def test_generate_into_a_folder_the_user_cannot_write(tmp_path):
         if os.geteuid() == 0:
             if shutil.which("setpriv") is None:
                 pytest.skip("setpriv is needed to run as another user")
-            env = dict(os.environ, MPLCONFIGDIR=str(base / "mpl"), HOME=str(base))
+            # nobody's caches (matplotlib's, and fontconfig's where fc-list runs) in a folder it may write
+            env = dict(os.environ, MPLCONFIGDIR=str(base / "mpl"), XDG_CACHE_HOME=str(base / "mpl"), HOME=str(base))
             (base / "mpl").mkdir()
             os.chmod(base / "mpl", 0o777)
             r = _run("generate", str(params), "--out", str(out), user=65534, env=env)
