@@ -104,7 +104,7 @@ def test_routes_of_the_published_parts(outputs):
     assert proc["seedmeter"]["manifold_1"] == "stock"                # tube with 12 needles
     assert proc["seedmeter"]["left/housing"] == "stock"              # a 260 mm ring, cut from tube
     assert proc["seedmeter"]["left/sun_gear"] == "laser"
-    assert proc["planter"]["arm1/back_duckbill"] == "print"
+    assert proc["planter"]["arm1/back_duckbill"] == "laser"            # a flat pattern, then bent
     assert proc["planter"]["carrier_plate"] == "laser"
     assert proc["planter"]["plug_280/arm1"] == "context"
     assert proc["pickup"]["finger_cylinder"] == "bought"
@@ -122,7 +122,8 @@ def test_print_stls_lie_on_their_largest_flat_face_inside_the_bed(outputs, name)
     out = outputs[name]
     bed = _report(out)["manufacturing"]["printer_bed_mm"]
     files = _print_files(out)
-    assert files
+    # the planter prints nothing now that its duckbills are sheet metal
+    assert bool(files) == (name != "planter")
     for _, path in files:
         mesh = trimesh.load_mesh(path, process=True)
         assert mesh.is_watertight and mesh.volume > 0, path
@@ -227,11 +228,14 @@ def test_bom_counts_every_made_part(outputs, name):
     out = outputs[name]
     rows = _bom(out)
     mf = _report(out)["manufacturing"]
+    def route(bom_process: str) -> str:          # sheet metal is cut on the laser, then formed
+        return "laser" if bom_process.startswith("sheet metal: laser, then bend/roll") else bom_process
+
     for process in ("laser", "print", "bought"):
         parts = [r["part"] for r in mf["parts"] if r["process"] == process]
-        in_bom = [p for r in rows if r["process"] == process for p in r["parts"].split()]
+        in_bom = [p for r in rows if route(r["process"]) == process for p in r["parts"].split()]
         assert sorted(in_bom) == sorted(parts)
-        assert sum(int(r["quantity"]) for r in rows if r["process"] == process) == len(parts)
+        assert sum(int(r["quantity"]) for r in rows if route(r["process"]) == process) == len(parts)
     assert not any(r["process"] == "context" for r in rows)
     assert "## Bill of materials" in (out / "report.md").read_text()
 
@@ -316,8 +320,10 @@ def test_gap_narrower_than_the_kerf_is_refused(tmp_path, capsys):
 
 
 def test_a_part_too_big_for_every_route_is_a_warning(tmp_path):
-    """330 mm duckbill sheets fit neither the bed nor a route: named in a warning, never left out."""
+    """330 mm duckbill shells: their flat patterns fit no 300 mm sheet, and a sheet-metal part
+    is made no other way: named in a warning, never left out."""
     text = (TEMPLATES / "planter.toml").read_text().replace("L4 = 145.0 ", "L4 = 330.0 ", 1)
+    text = _set(text, "sheet", "[300.0, 300.0]")
     src = tmp_path / "long.toml"
     src.write_text(text)
     out = tmp_path / "o"
@@ -326,7 +332,7 @@ def test_a_part_too_big_for_every_route_is_a_warning(tmp_path):
     assert r.returncode in (0, 1), r.stderr
     rep = _report(out)
     rows = {row["part"]: row for row in rep["manufacturing"]["parts"]}
-    assert rows["arm1/back_duckbill"]["fits"] is False and "printer bed" in rows["arm1/back_duckbill"]["note"]
+    assert rows["arm1/back_duckbill"]["fits"] is False and "flat pattern" in rows["arm1/back_duckbill"]["note"]
     assert any(w.startswith("arm1/back_duckbill: no route") for w in rep["warnings"])
     assert "arm1/back_duckbill: no route" in r.stderr
 

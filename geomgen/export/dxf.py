@@ -2,7 +2,9 @@
 
 R2000, millimetres ($INSUNITS = 4).  Layer CUT holds only closed LWPOLYLINEs
 (true arcs as bulges, each split so that its chord sags less than the tolerance,
-for readers that ignore bulges) and CIRCLEs for round holes and round outlines.  Layer ENGRAVE holds the part
+for readers that ignore bulges) and CIRCLEs for round holes and round outlines.  A
+sheet-metal flat pattern adds layer BEND: each bend line, drawn there and back, with its
+angle, direction and inside radius as XDATA (application ``GEOMGEN``).  Layer ENGRAVE holds the part
 label as glyph outlines, each drawn there and back as an open LWPOLYLINE so that
 it encloses no area: importers that read every layer (OpenSCAD) see no extra
 shape, and no TEXT entity needs a font on the cutter.
@@ -25,6 +27,9 @@ from geomgen.profiles.label import label_strokes
 
 CUT = "CUT"
 ENGRAVE = "ENGRAVE"
+BEND = "BEND"
+APPID = "GEOMGEN"
+"""The XDATA application of each bend line: its angle, direction and inside radius."""
 
 
 @contextlib.contextmanager
@@ -38,12 +43,15 @@ def _fixed_metadata() -> Iterator[None]:
         ezdxf.options.write_fixed_meta_data_for_testing = old
 
 
-def _new_doc() -> ezdxf.document.Drawing:
-    """An R2000 drawing in mm with the CUT and ENGRAVE layers."""
+def _new_doc(*, bends: bool = False) -> ezdxf.document.Drawing:
+    """An R2000 drawing in mm with the CUT and ENGRAVE layers, and BEND where a part has bends."""
     doc = ezdxf.new("R2000")
     doc.units = ezdxf.units.MM
     doc.layers.add(CUT, color=1)
     doc.layers.add(ENGRAVE, color=5)
+    if bends:
+        doc.layers.add(BEND, color=3)
+        doc.appids.add(APPID)
     return doc
 
 
@@ -80,6 +88,14 @@ def add_profile(msp: Modelspace, profile: PlateProfile, label_profile: PlateProf
     for hole in profile.circles:
         centre = place([[hole.cx, hole.cy]])[0]
         msp.add_circle((float(centre[0]), float(centre[1])), hole.r, dxfattribs={"layer": CUT})
+    for bend in profile.bends:
+        # drawn there and back, like the labels, so that it encloses no area; what it does
+        # rides along as XDATA: the note, then the angle (deg), direction and inside radius (mm)
+        a, b = place([bend.a, bend.b])
+        line = msp.add_lwpolyline([tuple(map(float, a)), tuple(map(float, b)), tuple(map(float, a))],
+                                  dxfattribs={"layer": BEND})
+        line.set_xdata(APPID, [(1000, bend.note()), (1040, float(bend.angle_deg)), (1000, bend.direction),
+                               (1040, float(bend.inside_radius_mm))])
     for glyph in label_strokes(label_profile, tol):
         if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
             glyph = glyph[:-1]
@@ -111,7 +127,7 @@ def write_dxf(profile: PlateProfile, path: Path, *, kerf: float = 0.0, tol: floa
     """
     prof = kerf_offset(profile, kerf, tol)
     with _fixed_metadata():
-        doc = _new_doc()
+        doc = _new_doc(bends=bool(profile.bends))
         add_profile(doc.modelspace(), prof, profile, tol=tol)
         _save(doc, path)
 
@@ -127,7 +143,7 @@ def write_sheet_dxf(placed: list[tuple[PlateProfile, float, tuple[float, float]]
         ValueError: the audit finds an error.
     """
     with _fixed_metadata():
-        doc = _new_doc()
+        doc = _new_doc(bends=any(profile.bends for profile, _, _ in placed))
         msp = doc.modelspace()
         for profile, rotation, offset in placed:
             add_profile(msp, kerf_offset(profile, kerf, tol), profile, tol=tol, rotation_deg=rotation,

@@ -123,6 +123,10 @@ def route_part(part: Part, settings: ManufacturingSettings, material: str, tol: 
     outline = outline_polygon(part) if part.dxf else None
     if outline is not None and fits_sheet(outline, sheet, gap):
         return Route(part.name, "laser", material, part.thickness, stock=cuts, outline=outline)
+    if part.profile is not None and part.profile.bends:       # sheet metal: cut flat, then formed, or not at all
+        return Route(part.name, "laser", material, part.thickness, stock=cuts, fits=False,
+                     note=f"its flat pattern does not fit the {sheet[0]:g} x {sheet[1]:g} mm sheet "
+                          f"(with {gap:g} mm gaps), and a sheet-metal part is made no other way")
     plan = plan_print(part.shape, bed, tol)
     if plan is not None:
         note = f"printed in {len(plan.pieces)} segments joined by {plan.dowels} dowels" if len(plan.pieces) > 1 else ""

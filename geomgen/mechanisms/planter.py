@@ -27,6 +27,7 @@ import shapely
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms.duckbill import beak_data, jaw_parts
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
@@ -118,15 +119,6 @@ def _plate(name: str, poly: shapely.Geometry, holes: list[Circle], thickness: fl
                          thickness, tol=tol, color=color, kind=kind)
 
 
-def _sheet(name: str, a: tuple[float, float], b: tuple[float, float], thickness: float, width: float,
-           tol: float, color) -> Part:
-    """A flat duckbill sheet along a-b in the x-y plane, ``width`` deep in z."""
-    poly = _band(a, b, thickness)
-    outer, _ = polygon_contours(poly)
-    return extrude_plate(name, PlateProfile(outer, label=name), width, tol=tol, color=color,
-                         kind="duckbill", dxf=False)
-
-
 def _shift_z(part: Part, dz: float) -> Part:
     v = part.vertices.copy()
     v[:, 2] += dz
@@ -158,7 +150,7 @@ Z_CARRIER = (-7.0, -1.0)
 Z_GAP = 1.0
 """Axial gap between the stacked gears, arm plate, cam, lever and front plate, mm."""
 SHEET_GAP = 2.0
-"""Axial gap between the front plate and the duckbill sheets, mm."""
+"""Axial gap between the front plate and the duckbill shells, mm."""
 SHAFT_WALL = 2.0
 """Shaft bores are this much wider in radius than the pins, mm."""
 CARRIER_MARGIN = 6.0
@@ -364,8 +356,7 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
     rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), ROD_W),
                                   shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)])
     rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, ROD_COLOR, "plate", "push_rod")
-    # back duckbill: lever plate C-F-E with a bore at C and a pin at E, and its sheet C -> Q
-    Pc, Qc = (t[0] for t in kin.tips(g, np.zeros(1), np.zeros(1)))
+    # back duckbill: lever plate C-F-E with a bore at C and a pin at E
     back_plate = _plate("back_plate", _hull([(0.0, 0.0), _rel(F0, C), _rel(E0, C)], LEVER_HULL_R),
                         [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, BACK_COLOR, "plate",
                         "back_duckbill_plate")
@@ -381,10 +372,8 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
         "back_duckbill_plate": _merge("back_duckbill_plate", [_shift_z(back_plate, z.back[0]), pin], "plate",
                                       back_plate.color, profile=back_plate.profile, thickness=back_plate.thickness),
         "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0), z.front[0]),
-        "back_duckbill": _shift_z(_sheet("back_sheet", (0.0, 0.0), _rel(Qc, C), dk.thickness, dk.width, tol,
-                                         BACK_COLOR), z.sheet[0]),
-        "front_duckbill": _shift_z(_sheet("front_sheet", (0.0, 0.0), _rel(Pc, D), dk.thickness, dk.width, tol,
-                                          FRONT_COLOR), z.sheet[0]),
+        # the duckbills: sheet-metal shells that close into one hollow beak (``duckbill``)
+        **jaw_parts(p, g, z.sheet, (BACK_COLOR, FRONT_COLOR)),
     }
 
 
@@ -417,6 +406,7 @@ def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSp
     Pc, Qc = (t[0] for t in kin.tips(g, np.zeros(1), np.zeros(1)))
     return {
         "front_duckbill_length_mm": g.L5,
+        "beak": beak_data(p, g, _layers(p).sheet),
         "theta_o1_deg": math.degrees(g.theta_o1), "theta_o2_deg": math.degrees(g.theta_o2),
         "closed_tip_mm": list(map(float, Qc)),
         "closed_tip_gap_mm": float(np.hypot(*(Pc - Qc))),
@@ -569,7 +559,9 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
             pairs += [PairSpec(a, "carrier_plate"), PairSpec(a, "sun_gear"), PairSpec(a, f"idler_{k}"),
                       PairSpec(a, f"idler_{other}"), PairSpec(a, f"arm{other}/planet_gear")]
         pairs += [PairSpec("sun_gear", f"idler_{k}", "mesh", mesh_period),
-                  PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period)]
+                  PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period),
+                  # the two jaws of one arm, which close face to face across the joint gap
+                  PairSpec(f"arm{k}/back_duckbill", f"arm{k}/front_duckbill")]
     for name, (_, k, info) in plug_info.items():
         start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
         window = (start + 1.0, min(start + 170.0, 359.999))

@@ -62,6 +62,9 @@ class ManufacturingSettings(Table):
                                      description="evaluation budget of the nester per sheet (repeatable results)")
     materials: dict[str, str] = Field(default_factory=dict,
                                       description="material of each part family (the part kind: gear, plate, ...)")
+    bend_radius: float = Field(1.0, ge=0.0, le=50.0, description="inside bend radius of sheet-metal parts, mm")
+    k_factor: float = Field(0.44, ge=0.0, le=0.5,
+                            description="K-factor of sheet-metal bends: the neutral surface K t out from the inside")
 
 
 class MechanismParams(Protocol):

@@ -64,13 +64,20 @@ class Plug(Table):
     height: Length = Field(description="plug height, mm")
     seedling_height: Length = Field(description="mean seedling height, mm")
     seedling_mass: float = Field(gt=0.0, le=10_000.0, description="mean seedling mass, g")
+    clearance: SmallLength = Field(1.0, description="least gap around the plug in the closed beak, mm")
 
 
 class Duckbill(Table):
-    """Duckbill sheet parts."""
+    """The duckbill jaws (sheet-metal shells) and their plates."""
 
-    thickness: Length = Field(description="sheet thickness, mm")
-    width: Length = Field(description="duckbill width across the row plane, mm")
+    shell: Literal["channel"] = Field("channel", description="shape of each jaw: a channel bent from one sheet "
+                                                             "(web and two side walls)")
+    thickness: Length = Field(description="shell sheet thickness, mm")
+    width: Length = Field(description="duckbill width across the row plane (outside the side walls), mm")
+    joint_gap: SmallLength = Field(0.3, description="gap between the closed jaws at their joint, mm")
+    mouth_below_pivot: Length = Field(6.0, description="the shells' mouth lies this far below the lower pivot, mm")
+    lug_height: Length = Field(12.0, description="the near wall's lug (fixing flange) above the mouth, mm")
+    lug_hole: Length = Field(4.5, description="bolt hole diameter in the lug, mm (M4 clearance, ISO 273 medium)")
     plate_thickness: Length = Field(description="arm and lever plate thickness, mm")
     pin_diameter: Length = Field(description="pin and shaft diameter, mm")
     fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")

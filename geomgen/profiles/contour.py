@@ -42,14 +42,41 @@ class Circle:
 
 
 @dataclass(frozen=True)
+class BendLine:
+    """A bend line of a sheet-metal flat pattern (the pattern's frame, mm): the sheet is bent
+    along a-b by ``angle_deg`` (0..180), ``direction`` "up" (towards +z of the pattern) or
+    "down", about an inside radius ``inside_radius_mm``."""
+
+    a: tuple[float, float]
+    b: tuple[float, float]
+    angle_deg: float
+    direction: str
+    inside_radius_mm: float
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.angle_deg <= 180.0:
+            raise ValueError(f"bend angle {self.angle_deg} deg: must be in (0, 180]")
+        if self.direction not in ("up", "down"):
+            raise ValueError(f"bend direction {self.direction!r}: must be 'up' or 'down'")
+        if self.inside_radius_mm < 0.0:
+            raise ValueError(f"inside bend radius {self.inside_radius_mm} mm: must be >= 0")
+
+    def note(self) -> str:
+        """The bend in words, e.g. ``"bend up 90 deg, inside R1"``."""
+        return f"bend {self.direction} {self.angle_deg:g} deg, inside R{self.inside_radius_mm:g}"
+
+
+@dataclass(frozen=True)
 class PlateProfile:
-    """The 2D shape of a plate part: one outer contour, inner contours and round holes."""
+    """The 2D shape of a plate part: one outer contour, inner contours and round holes; for a
+    sheet-metal part, its flat pattern with the bend lines (``bends``)."""
 
     outer: Contour
     holes: tuple[Contour, ...] = ()
     circles: tuple[Circle, ...] = ()
     label: str = ""
     extra: dict = field(default_factory=dict, compare=False)
+    bends: tuple[BendLine, ...] = ()
 
 
 def circle_contour(r: float, cx: float = 0.0, cy: float = 0.0) -> Contour:
