@@ -1,6 +1,7 @@
 """The geomgen command line: generate, check, explore, templates, new.
 
-Exit status: 0 done and clear; 1 done, interference found; 2 invalid input, nothing written;
+Exit status: 0 done and clear; 1 done, interference found (or another check failed, such as a
+spring that cannot hold the roller on the cam); 2 invalid input, nothing written;
 3 internal error (a bug in geomgen), nothing written; 4 the output cannot be written (no
 space left, a read-only file system, no permission, the output folder's parent missing),
 nothing changed.
@@ -99,7 +100,8 @@ def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="geomgen",
         description="Turn a mechanism parameter file into STL, DXF and USD files and a report.",
-        epilog="Exit status: 0 done and clear, 1 interference found, 2 invalid input (nothing written), "
+        epilog="Exit status: 0 done and clear, 1 interference found or a check failed (the report's failures), "
+               "2 invalid input (nothing written), "
                "3 internal error (a bug in geomgen), 4 the output cannot be written: no space left, a "
                "read-only file system, no permission, or the output folder's parent missing (nothing "
                "changed; the previous output is kept).")
@@ -196,7 +198,7 @@ def main(argv: list[str] | None = None) -> int:
     report = result.report
     for w in report.get("warnings", []):
         print(f"geomgen: warning: {w}", file=sys.stderr)
-    collides = bool(report.get("interference", {}).get("collides", False))
+    collides = bool(report.get("interference", {}).get("collides", False)) or bool(report.get("failures"))
     if not args.quiet:
         print(f"{report['mechanism']}: {len(report['files']) + 1} files in {result.out_dir}; "
               f"open {result.out_dir / 'report.html'} in a browser")

@@ -140,7 +140,8 @@ def test_the_pattern_dxf_carries_its_bends(tmp_path):
     assert steel and {"arm1/back_duckbill", "arm2/front_duckbill"} <= {q for s in steel for q in s["parts"]}
     assert all(s["thickness_mm"] == 1.0 for s in steel)
     sheet = ezdxf.readfile(out / steel[0]["path"])
-    assert sum(e.dxf.layer == "BEND" for e in sheet.modelspace()) == 2 * len(steel[0]["parts"])
+    jaws_there = [q for q in steel[0]["parts"] if q.endswith("duckbill")]
+    assert sum(e.dxf.layer == "BEND" for e in sheet.modelspace()) == 2 * len(jaws_there)
 
 
 def test_jaws_that_close_onto_each_other_collide(tmp_path):
@@ -153,3 +154,106 @@ def test_jaws_that_close_onto_each_other_collide(tmp_path):
     pairs = json.loads((out / "report.json").read_text())["interference"]["pairs"]
     hit = {(q["a"], q["b"]) for q in pairs if q["collides"]}
     assert ("arm1/back_duckbill", "arm1/front_duckbill") in hit
+
+
+def test_the_funnel_is_a_rolled_frustum_at_the_beaks_mouth(built):
+    from geomgen.mechanisms.duckbill import funnel
+    from geomgen.sheetmetal.cone import sector_area
+    p, asm = built
+    g = planter.arm_geometry(p)
+    z = planter._layers(p).sheet
+    f = funnel(p, g, z)
+    beak = asm.derived["beak"]
+    # its outlet holds the plug and its clearance, on the beak's axis just above the mouth
+    assert f.r_bottom == pytest.approx(p.plug.diameter / 2.0 + p.plug.clearance)
+    assert f.centre == pytest.approx((beak["tip_mm"][0], (z[0] + z[1]) / 2.0))
+    assert f.y_bottom == pytest.approx(beak["mouth_y_mm"] + p.funnel.gap)
+    assert 2.0 * f.r_top == pytest.approx(p.funnel.inlet_diameter)
+    # rolled flat: an annular sector of 360 r / s at the neutral surface
+    rb, rt, sb, st = f.neutral()
+    assert f.sector_deg == pytest.approx(360.0 * rb / sb) == pytest.approx(360.0 * rt / st)
+    assert 2.0 * math.pi * rb == pytest.approx(math.radians(f.sector_deg) * sb)       # the arcs are the circles
+    part = asm.part("arm1/funnel")
+    assert part.profile.sheet_metal and "roll to a cone" in part.profile.rolls[0]
+    # the sector without its tab against the formed funnel's mid-surface (its volume over t)
+    assert sector_area(f, tab=False) == pytest.approx(part.volume / f.thickness, rel=0.02)
+    assert _pattern_area(part.profile) == pytest.approx(sector_area(f), rel=0.005)
+    assert f.tab_deg * math.pi / 180.0 * sb == pytest.approx(p.funnel.seam_tab)
+
+
+def _independent_catch(p, inlet_local: tuple[float, float]) -> float:
+    """The margin from first principles: arm 1's funnel rides on B = Rd (cos phi, -sin phi) and
+    does not turn (z_planet = z_sun); the plug falls from rest in the machine frame."""
+    omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / p.gear_train.n_arms
+    x0, y0 = p.feeding.exit
+    dt = 1e-6
+    t = 0.0
+    while True:
+        phi = math.radians(p.feeding.release_phase) + omega * t
+        bx, by = p.gear_train.Rd * math.cos(phi), -p.gear_train.Rd * math.sin(phi)
+        if y0 - 0.5 * 9810.0 * t * t <= by + inlet_local[1]:
+            break
+        t += dt
+    r_in = p.funnel.inlet_diameter / 2.0
+    return r_in - p.plug.diameter / 2.0 - abs(x0 - (bx + inlet_local[0]))
+
+
+def test_the_catch_margin_agrees_with_a_fall_computed_apart(built, tmp_path):
+    from geomgen.mechanisms.duckbill import funnel
+    p, asm = built
+    assert p.gear_train.z_planet == p.gear_train.z_sun          # the arm translates: the check above holds
+    f = funnel(p, planter.arm_geometry(p), planter._layers(p).sheet)
+    rows = asm.metrics["catch"]
+    assert [r["spacing_mm"] for r in rows] == list(p.operation.spacings)
+    ours = rows[0]["margin_mm"]
+    assert ours == pytest.approx(_independent_catch(p, (f.centre[0], f.y_top)), abs=0.1)
+    assert ours > 0 and all(r["margin_mm"] == ours for r in rows)
+    assert all(s["goals"]["7_plug_lands_in_funnel"]["met"] for s in asm.metrics["spacings"])
+    # a tube 40 mm further back drops the plug outside the inlet: goal 7 fails, with its margin
+    text = (TEMPLATES / "planter.toml").read_text().replace("exit = [135.0, 200.0]", "exit = [95.0, 200.0]", 1)
+    src = tmp_path / "back.toml"
+    src.write_text(text)
+    out = tmp_path / "o"
+    assert main(["check", str(src), "--out", str(out), "--step", "10", "-q"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    goal = report["metrics"]["spacings"][0]["goals"]["7_plug_lands_in_funnel"]
+    assert goal["met"] is False and goal["value_mm"] < 0
+    moved = p.model_copy(update={"feeding": p.feeding.model_copy(update={"exit": (95.0, 200.0)})})
+    assert goal["value_mm"] == pytest.approx(_independent_catch(moved, (f.centre[0], f.y_top)), abs=0.1)
+    assert "| 7 plug lands in funnel | **not met** (" in (out / "report.md").read_text()
+
+
+def test_the_spring_figures_follow_their_formulas(built):
+    p, asm = built
+    sp = asm.metrics["spring"]
+    d, D, n = sp["wire_d_mm"], sp["coil_D_mm"], sp["active_coils"]
+    assert sp["rate_N_mm"] == pytest.approx(81_500.0 * d ** 4 / (8.0 * D ** 3 * n))
+    C = D / d
+    kw = (4 * C - 1) / (4 * C - 4) + 0.615 / C
+    assert sp["max_shear_MPa"] == pytest.approx(8.0 * sp["max_force_N"] * D * kw / (math.pi * d ** 3))
+    assert sp["max_shear_MPa"] <= sp["allowable_shear_MPa"]
+    assert sp["max_force_N"] == pytest.approx(sp["initial_tension_N"] + sp["rate_N_mm"] * sp["max_extension_mm"])
+    assert sp["free_length_mm"] == pytest.approx((n + 1) * d + 2 * (D - d))
+    assert sp["installed_length_mm"] > sp["free_length_mm"]                  # always stretched
+    assert sp["holds"] and sp["min_contact_force_N"] > 0.0
+    assert sp["sized"] and not asm.failures
+    # the spring is a bought item, and its anchors are pins in the arm plate and the back lever
+    spring = asm.part("arm1/spring")
+    assert spring.catalogue.startswith(f"tension spring d{d:g} x D{D:g}")
+    assert all(q.b != "arm1/spring" and q.a != "arm1/spring" for q in asm.pairs)
+
+
+def test_a_spring_too_weak_for_the_speed_lifts_the_roller_exit_1(tmp_path, capsys):
+    text = (TEMPLATES / "planter.toml").read_text()
+    src = tmp_path / "weak.toml"
+    src.write_text(text + "\n[spring]\nwire_d = 0.5\ncoil_d = 6.0\nactive_coils = 60\ninitial_tension = 0.2\n")
+    out = tmp_path / "o"
+    assert main(["check", str(src), "--out", str(out), "--step", "10", "-q"]) == 1
+    report = json.loads((out / "report.json").read_text())
+    sp = report["metrics"]["spring"]
+    assert not sp["sized"] and not sp["holds"] and sp["min_contact_force_N"] < 0.0
+    assert not report["interference"]["collides"]                   # exit 1 for the spring alone
+    err = capsys.readouterr().err
+    margin = f"{sp['min_contact_force_N']:.2f} N"
+    assert "cannot hold the push rod's roller" in err and margin in err
+    assert any(margin in f for f in report["failures"])

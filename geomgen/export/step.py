@@ -15,7 +15,7 @@ import numpy as np
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
 from OCP.BRepBuilderAPI import (BRepBuilderAPI_MakeEdge, BRepBuilderAPI_MakeFace, BRepBuilderAPI_MakeWire,
                                 BRepBuilderAPI_Transform)
-from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCone, BRepPrimAPI_MakeCylinder, BRepPrimAPI_MakePrism
 from OCP.GC import GC_MakeArcOfCircle
 from OCP.GeomAPI import GeomAPI_Interpolate
 from OCP.gp import gp_Ax2, gp_Dir, gp_Pnt, gp_Trsf, gp_Vec
@@ -164,7 +164,10 @@ def primitive_solid(q: Primitive) -> TopoDS_Shape:
         a, b = np.asarray(q.start, dtype=float), np.asarray(q.end, dtype=float)
         axis = b - a
         length = float(np.linalg.norm(axis))
-        return BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(*a), gp_Dir(*(axis / length))), q.radius, length).Shape()
+        ax = gp_Ax2(gp_Pnt(*a), gp_Dir(*(axis / length)))
+        if q.radius_end is not None and q.radius_end != q.radius:
+            return BRepPrimAPI_MakeCone(ax, q.radius, q.radius_end, length).Shape()
+        return BRepPrimAPI_MakeCylinder(ax, q.radius, length).Shape()
     assert isinstance(q, Box)
     return BRepPrimAPI_MakeBox(gp_Pnt(*q.lo), gp_Pnt(*q.hi)).Shape()
 

@@ -11,6 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
+Z_ROUND = 1e-6
+"""The z levels of the slabs are rounded to this (mm)."""
+
 
 def _axis_distance(tri: np.ndarray) -> np.ndarray:
     """(k,) distance in x-y from the z axis to each triangle (k, 3, 3) seen along z."""
@@ -42,7 +45,7 @@ def slab_boxes(vertices: np.ndarray, faces: np.ndarray, max_slabs: int = 64) -> 
     the slab in z.  A ring is (r_min, r_max, z0, z1) about the local z axis, the
     axis every part turns about.  Neighbouring slabs with the same bounds merge.
     """
-    zs = np.unique(np.round(vertices[:, 2], 6))
+    zs = np.unique(np.round(vertices[:, 2], 6))          # to Z_ROUND
     if len(zs) > max_slabs + 1:
         zs = np.linspace(zs[0], zs[-1], max_slabs + 1)
     tri = vertices[faces]
@@ -68,7 +71,13 @@ def slab_boxes(vertices: np.ndarray, faces: np.ndarray, max_slabs: int = 64) -> 
     if not boxes:
         boxes.append(np.array([vertices.min(axis=0), vertices.max(axis=0)]))
         rings.append(np.array([0.0, np.inf, -np.inf, np.inf]))
-    return np.array(boxes), np.array(rings)
+    out_boxes, out_rings = np.array(boxes), np.array(rings)
+    # the slabs' levels are rounded to 1e-6 mm: grown by that, they still hold every vertex
+    out_boxes[:, 0, 2] -= Z_ROUND
+    out_boxes[:, 1, 2] += Z_ROUND
+    out_rings[:, 2] -= Z_ROUND
+    out_rings[:, 3] += Z_ROUND
+    return out_boxes, out_rings
 
 
 def world_boxes(corners: np.ndarray, m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -209,7 +209,7 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
         d = pc.distance(nearest)
         if d - pc.z_floor <= refine_tolerance(d):
             return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
-                              certified_min_mm=pc.z_floor, queries=pc.q, phases_evaluated=pc.evaluated())
+                              certified_min_mm=min(pc.z_floor, d), queries=pc.q, phases_evaluated=pc.evaluated())
     flat = _planar(pair, pc, grid, w0, w1)
     if flat is not None:
         return flat

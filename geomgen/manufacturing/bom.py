@@ -56,8 +56,8 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
             ext = np.ptp(discretize(part.profile.outer, OUTLINE_TOL), axis=0)
             size = f"{r.thickness_mm:g} mm sheet, {_size(ext)} mm"
             process = "laser"
-            if part.profile.bends:          # a flat pattern: cut, then formed
-                process = "sheet metal: laser, then bend/roll (" + "; ".join(b.note() for b in part.profile.bends) + ")"
+            if part.profile.sheet_metal:          # a flat pattern: cut, then formed
+                process = "sheet metal: laser, then bend/roll (" + "; ".join(part.profile.forming()) + ")"
                 size += " flat"
             key = ("laser", r.material, r.thickness_mm, round(part.volume, 1), tuple(np.round(np.sort(ext), 2)))
             add(key, _item_name(r.part), process, r.material, size, r.part, files)

@@ -34,7 +34,9 @@ DEFAULT_MATERIALS = {
     "manifold": "stainless steel 304",
     "pin": "steel",
     "hopper": "PETG",
-    "duckbill": "PETG",
+    "duckbill": "stainless steel 304",
+    "funnel": "stainless steel 304",
+    "spring": "spring steel EN 10270-1 SH",
     "baffle": "PETG",
     "pad": "TPU 95A",
     "envelope": "bought",
@@ -123,7 +125,7 @@ def route_part(part: Part, settings: ManufacturingSettings, material: str, tol: 
     outline = outline_polygon(part) if part.dxf else None
     if outline is not None and fits_sheet(outline, sheet, gap):
         return Route(part.name, "laser", material, part.thickness, stock=cuts, outline=outline)
-    if part.profile is not None and part.profile.bends:       # sheet metal: cut flat, then formed, or not at all
+    if part.profile is not None and part.profile.sheet_metal:     # cut flat, then formed, or not at all
         return Route(part.name, "laser", material, part.thickness, stock=cuts, fits=False,
                      note=f"its flat pattern does not fit the {sheet[0]:g} x {sheet[1]:g} mm sheet "
                           f"(with {gap:g} mm gaps), and a sheet-metal part is made no other way")

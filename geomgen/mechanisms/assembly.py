@@ -105,6 +105,8 @@ class Assembly:
         references: published figures, shown beside ours, never as ours.
         warnings: things the designer should read.
         cycle_deg: the phase range of one cycle, deg.
+        failures: checks besides the sweep that the design fails (a spring that cannot hold
+            the roller on the cam): each makes ``check`` and ``generate`` exit 1.
         data: the mechanism's own typed data for its plots (a dataclass of its module, such
             as ``SeedMeterData``), not written to report.json; None if it has none.
     """
@@ -119,6 +121,7 @@ class Assembly:
     warnings: tuple[str, ...] = ()
     cycle_deg: float = 360.0
     data: Any = None
+    failures: tuple[str, ...] = ()
 
     @property
     def placements(self) -> dict[str, Placement]:

@@ -16,10 +16,13 @@ from dataclasses import replace
 import numpy as np
 
 from geomgen.kinematics import planter as kin
+from geomgen.kinematics.catch import catch
 from geomgen.params.errors import ParamError
 from geomgen.params.planter import PlanterParams
 from geomgen.parts.solid import Part, part_from_manifold, shape_manifold
 from geomgen.sheetmetal.channel import Jaw, flat_pattern, formed_shape, seat_height
+from geomgen.sheetmetal.cone import Frustum, formed
+from geomgen.sheetmetal.cone import flat_pattern as cone_pattern
 
 
 def jaws(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> tuple[Jaw, Jaw]:
@@ -85,3 +88,54 @@ def beak_data(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> d
             "inside_width_mm": (z[1] - z[0]) - 2.0 * p.duckbill.thickness,
             "plug_seat_y_mm": seat, "plug_above_mouth_mm": seat + p.plug.height - back.top_y,
             "joint_gap_mm": p.duckbill.joint_gap}
+
+
+def funnel(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> Frustum:
+    """The receiving funnel in the arm frame: its outlet, the plug's diameter plus twice its
+    clearance inside, stands ``funnel.gap`` above the shells' mouth on the beak's axis.
+
+    Raises:
+        ParamError: the inlet is no wider than the outlet.
+    """
+    back, _ = jaws(p, g, z)
+    fu = p.funnel
+    outlet = p.plug.diameter / 2.0 + p.plug.clearance
+    if fu.inlet_diameter / 2.0 <= outlet:
+        raise ParamError(f"a {fu.inlet_diameter:g} mm inlet is no wider than the {2 * outlet:g} mm outlet "
+                         "(the plug and its clearance)", key="funnel.inlet_diameter", allowed=f"> {2 * outlet:g} mm")
+    bottom = back.top_y + fu.gap
+    f = Frustum((back.apex[0], (z[0] + z[1]) / 2.0), bottom, bottom + fu.height, outlet, fu.inlet_diameter / 2.0,
+                fu.thickness, p.manufacturing.k_factor, 0.0)
+    _, _, s_bottom, _ = f.neutral()
+    return replace(f, tab_deg=math.degrees(fu.seam_tab / s_bottom))
+
+
+def funnel_part(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], color) -> Part:
+    """The funnel as a part (arm frame), formed, with its flat pattern as its profile."""
+    f = funnel(p, g, z)
+    tol = p.output.tolerance
+    shape = formed(f)
+    return part_from_manifold("funnel", shape_manifold(shape, tol), profile=cone_pattern(f, "funnel", tol),
+                              thickness=f.thickness, color=color, kind="funnel", dxf=True, shape=shape)
+
+
+def catch_metrics(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], motion, omega: float) -> list[dict]:
+    """``metrics.catch``: where a plug dropped from the feeding tube crosses arm 1's funnel
+    inlet, one row per spacing (in the machine frame the plug falls straight down, so the
+    figures are the same at every spacing: only the forward speed changes); none without a
+    ``[feeding]`` table."""
+    if p.feeding is None:
+        return []
+    f = funnel(p, g, z)
+    local = np.array([f.centre[0], f.y_top, f.centre[1], 1.0])
+
+    def inlet_at(phase: float) -> tuple[float, float]:
+        m = motion(np.array([phase]))["arm1/funnel"].matrices()[0]
+        x, y, _, _ = m @ local
+        return float(x), float(y)
+
+    feed = p.feeding
+    fu = catch(exit_xy=(feed.exit[0], feed.exit[1]), release_deg=feed.release_phase, omega=omega, inlet_at=inlet_at,
+               inlet_radius=f.r_top, plug_radius=p.plug.diameter / 2.0)
+    return [{"spacing_mm": S, "release_phase_deg": feed.release_phase, **fu, "inlet_radius_mm": f.r_top}
+            for S in p.operation.spacings]

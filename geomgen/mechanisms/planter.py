@@ -27,7 +27,8 @@ import shapely
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
-from geomgen.mechanisms.duckbill import beak_data, jaw_parts
+from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts
+from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
@@ -169,6 +170,7 @@ STATE_STEP = 0.25
 """Phase step of the arm state over a turn (metrics, slot, plots), deg."""
 ARM_PLATE_COLOR, ROD_COLOR, CAM_COLOR = (0.5, 0.5, 0.5), (0.3, 0.3, 0.3), (0.7, 0.7, 0.2)
 BACK_COLOR, FRONT_COLOR = (0.2, 0.6, 0.6), (0.6, 0.3, 0.6)
+FUNNEL_COLOR = (0.75, 0.75, 0.8)
 
 
 @dataclass(frozen=True)
@@ -234,6 +236,8 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z0)]), lay.mesh_planet[k - 1] + arm_turn)
     zero = np.zeros(n)
     out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
+    out[f"arm{k}/funnel"] = Poses(np.column_stack([B, zero]), arm_turn)
+    out[f"arm{k}/spring"] = Poses(np.column_stack([B, zero]), arm_turn)
     out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
     out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
     cpos = np.column_stack([B[:, 0] + lay.C[0], B[:, 1] + lay.C[1], zero])
@@ -372,8 +376,10 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
         "back_duckbill_plate": _merge("back_duckbill_plate", [_shift_z(back_plate, z.back[0]), pin], "plate",
                                       back_plate.color, profile=back_plate.profile, thickness=back_plate.thickness),
         "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0), z.front[0]),
-        # the duckbills: sheet-metal shells that close into one hollow beak (``duckbill``)
+        # the duckbills: sheet-metal shells that close into one hollow beak, and the funnel
+        # above it that catches the plug (``duckbill``)
         **jaw_parts(p, g, z.sheet, (BACK_COLOR, FRONT_COLOR)),
+        "funnel": funnel_part(p, g, z.sheet, FUNNEL_COLOR),
     }
 
 
@@ -448,16 +454,39 @@ def build(p: PlanterParams) -> Assembly:
     state0 = arm_state(p, np.arange(0.0, 360.0, STATE_STEP))
     cam, warnings = _cam(p, g)
     layers = _layers(p)
-    arm_parts = _arm_parts(_arm_bodies(p, g, cam, state0, layers))
+    bodies = _arm_bodies(p, g, cam, state0, layers)
     omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
+    spring = spring_design(p, g, bodies, part_materials(p.manufacturing, ("plate", "duckbill")),
+                           cam.phase_deg, cam.pressure_angle_deg, omega)
+    bodies = with_spring(p, bodies, spring, layers)
+    arm_parts = _arm_parts(bodies)
     paths = _tip_paths(p, g, list(p.operation.spacings), omega)
     plug_parts, plug_info = _plugs(p, paths)
     parts = [*_train_parts(p, specs, a1, layers), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
     motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega))
     metrics, references = planter_metrics(p, g, paths, state0, omega)
+    _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
+    metrics["spring"] = spring
+    failures = spring_failures(spring)
+    warnings = [*warnings, *failures]
     return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
                     _derived(p, g, specs, a1, a2, cam), metrics, references,
-                    tuple(warnings), 360.0, PlanterData(paths, cam, state0))
+                    tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures))
+
+
+def _add_catch(metrics: dict, rows: list[dict]) -> None:
+    """``metrics.catch``, and goal 7 (the dropped plug lands in the funnel) beside the six."""
+    if not rows:
+        metrics["catch"] = "no [feeding] table: where a dropped plug lands is not checked"
+        return
+    metrics["catch"] = rows
+    for row, c in zip(metrics["spacings"], rows):
+        goal = {"met": bool(c["caught"]),
+                "note": "inlet radius - plug radius - the plug's offset from the funnel's axis where it crosses "
+                        "the inlet" if c["margin_mm"] is not None else "the plug never reaches the inlet's plane"}
+        if c["margin_mm"] is not None:
+            goal["value_mm"] = c["margin_mm"]
+        row["goals"]["7_plug_lands_in_funnel"] = goal
 
 
 def _area(xy: np.ndarray) -> float:
@@ -546,8 +575,9 @@ def planter_metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict,
 
 def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSpec, ...]:
     pairs: list[PairSpec] = []
-    names1 = [q.name for q in arm_parts[1].values()]
-    names2 = [q.name for q in arm_parts[2].values()]
+    # the spring stretches as the jaws open: its rigid envelope (at its closed length) is not swept
+    names1 = [q.name for q in arm_parts[1].values() if q.kind != "spring"]
+    names2 = [q.name for q in arm_parts[2].values() if q.kind != "spring"]
     for a in names1:
         for b in names2:
             pairs.append(PairSpec(a, b))
@@ -562,6 +592,9 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
                   PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period),
                   # the two jaws of one arm, which close face to face across the joint gap
                   PairSpec(f"arm{k}/back_duckbill", f"arm{k}/front_duckbill")]
+        # the funnel, fixed to the arm, against what moves on it
+        pairs += [PairSpec(f"arm{k}/funnel", f"arm{k}/{q}") for q in
+                  ("back_duckbill", "front_duckbill", "back_duckbill_plate", "front_duckbill_plate", "push_rod", "cam")]
     for name, (_, k, info) in plug_info.items():
         start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
         window = (start + 1.0, min(start + 170.0, 359.999))

@@ -83,6 +83,37 @@ class Duckbill(Table):
     fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")
 
 
+class Funnel(Table):
+    """The receiving funnel: a cone frustum rolled from sheet, fixed to the arm above the beak."""
+
+    inlet_diameter: Length = Field(90.0, description="inside diameter of the funnel's inlet (its top), mm")
+    height: Length = Field(60.0, description="height of the funnel, mm")
+    gap: SmallLength = Field(2.0, description="gap between the shells' mouth and the funnel's outlet, mm")
+    thickness: Length = Field(1.0, description="funnel sheet thickness, mm")
+    seam_tab: Length = Field(8.0, description="width of the seam tab at the outlet, mm")
+
+
+class Feeding(Table):
+    """The feeding tube, fixed to the machine, that drops a plug into each funnel."""
+
+    exit: tuple[float, float] = Field(description="the tube's exit (x, y) in the machine frame, mm "
+                                                  "(origin at the sun gear A, x forward, y up)")
+    release_phase: float = Field(ge=0.0, lt=360.0, description="carrier phase at which a plug leaves the tube "
+                                                              "for arm 1, deg (arm 2: half a turn later)")
+
+
+class Spring(Table):
+    """A tension spring chosen by the designer (otherwise geomgen sizes one)."""
+
+    wire_d: float = Field(gt=0.0, le=10.0, description="wire diameter, mm")
+    coil_d: float = Field(gt=0.0, le=100.0, description="mean coil diameter, mm")
+    active_coils: int = Field(ge=2, le=200, description="active coils")
+    initial_tension: float | None = Field(None, ge=0.0, le=1000.0,
+                                          description="initial tension, N (default: coiled to 60 MPa)")
+    pre_extension: float = Field(0.0, ge=0.0, le=100.0, description="extension past the free length when "
+                                                                   "the jaws are closed, mm")
+
+
 class PlanterParams(Table):
     """A whole planter parameter file."""
 
@@ -93,5 +124,8 @@ class PlanterParams(Table):
     operation: Operation
     plug: Plug
     duckbill: Duckbill
+    funnel: Funnel = Funnel()
+    feeding: Feeding | None = None
+    spring: Spring | None = None
     output: OutputSettings = OutputSettings()
     manufacturing: ManufacturingSettings = ManufacturingSettings()

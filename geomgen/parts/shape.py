@@ -7,7 +7,7 @@ rebuild the printed body alone, and the stock route can read cut lengths:
 
 - ``Prism``: a plate profile extruded along z from ``z0`` by ``height``, then placed by
   an optional rigid ``frame`` (3 x 4, rotation and translation, no mirror).
-- ``Rod``: a solid cylinder between two points.
+- ``Rod``: a solid cylinder between two points (a cone frustum with ``radius_end``).
 - ``Box``: an axis-aligned box.
 
 ``Shape.add`` are united, then ``Shape.cut`` removed.  A primitive cut from bar or tube
@@ -61,6 +61,8 @@ class Rod:
     start: tuple[float, float, float]
     end: tuple[float, float, float]
     stock: StockCut | None = None
+    radius_end: float | None = None
+    """The radius at ``end`` where it differs from ``radius`` at ``start``: a cone frustum."""
 
 
 @dataclass(frozen=True)

@@ -133,7 +133,11 @@ def _rod_manifold(rod: Rod, tol: float) -> m3d.Manifold:
     a, b = np.asarray(rod.start, dtype=float), np.asarray(rod.end, dtype=float)
     axis = b - a
     length = float(np.linalg.norm(axis))
-    cyl = cylinder_z(rod.radius, 0.0, length, tol)
+    if rod.radius_end is None or rod.radius_end == rod.radius:
+        cyl = cylinder_z(rod.radius, 0.0, length, tol)
+    else:
+        n = max(8, arc_segments(max(rod.radius, rod.radius_end), 2 * math.pi, tol))
+        cyl = m3d.Manifold.cylinder(length, rod.radius, rod.radius_end, n)
     u = axis / length
     tilt = math.degrees(math.acos(max(-1.0, min(1.0, u[2]))))
     turn = math.degrees(math.atan2(u[1], u[0]))

@@ -77,6 +77,16 @@ class PlateProfile:
     label: str = ""
     extra: dict = field(default_factory=dict, compare=False)
     bends: tuple[BendLine, ...] = ()
+    rolls: tuple[str, ...] = ()
+
+    @property
+    def sheet_metal(self) -> bool:
+        """Whether this is a flat pattern, formed after cutting (bent or rolled)."""
+        return bool(self.bends or self.rolls)
+
+    def forming(self) -> list[str]:
+        """What is done to the cut pattern, in words: each bend, then each roll."""
+        return [b.note() for b in self.bends] + list(self.rolls)
 
 
 def circle_contour(r: float, cx: float = 0.0, cy: float = 0.0) -> Contour:

@@ -40,4 +40,4 @@ def kerf_offset(profile: PlateProfile, kerf: float, tol: float) -> PlateProfile:
             raise KerfError(f"kerf {kerf} mm is wider than a hole of {profile.label}")
         circles.append(type(c)(c.cx, c.cy, c.r - half))
     return PlateProfile(offset(profile.outer, half), tuple(offset(h, -half) for h in profile.holes),
-                        tuple(circles), profile.label, bends=profile.bends)
+                        tuple(circles), profile.label, bends=profile.bends, rolls=profile.rolls)
