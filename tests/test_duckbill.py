@@ -73,6 +73,11 @@ def test_the_closed_beak_holds_the_plug_with_its_clearance_and_no_way_down(built
         gaps.append(fcl.distance(_fcl(seated), _fcl(shell), fcl.DistanceRequest(), fcl.DistanceResult()))
     # clear of both shells by the stated clearance, and by no more at the steeper web (it seats the plug)
     assert min(gaps) == pytest.approx(c, abs=0.02), gaps
+    # its top stands in the funnel's outlet, clear of it by the clearance too
+    funnel = _placed(asm.part("arm1/funnel"), poses["arm1/funnel"], 0)
+    assert beak["plug_above_mouth_mm"] > p.funnel.gap
+    assert (seated ^ funnel).volume() == 0.0
+    assert fcl.distance(_fcl(seated), _fcl(funnel), fcl.DistanceRequest(), fcl.DistanceResult()) >= c - 0.02
     # the beak narrows below the plug: moved down by its clearance across the steeper web, and
     # a millimetre more, it meets a shell
     steep = math.radians(min(asm.derived["theta_o1_deg"], asm.derived["theta_o2_deg"]))
@@ -257,3 +262,29 @@ def test_a_spring_too_weak_for_the_speed_lifts_the_roller_exit_1(tmp_path, capsy
     margin = f"{sp['min_contact_force_N']:.2f} N"
     assert "cannot hold the push rod's roller" in err and margin in err
     assert any(margin in f for f in report["failures"])
+
+
+def test_the_spring_is_stretched_between_its_pins_in_the_usd_at_every_phase(built, tmp_path):
+    from pxr import Usd, UsdGeom
+
+    from geomgen.export.usd import build_stage, prim_path
+    p, asm = built
+    sp = asm.metrics["spring"]
+    phases = np.array([0.0, 45.0, 60.0, 100.0, 200.0, 300.0])
+    stage = build_stage(asm, tmp_path / "s.usda", phases_deg=phases, period_s=1.0)
+    prim = stage.GetPrimAtPath(prim_path("planter", "arm1/spring"))
+    poses = asm.motion(phases)
+    lever = np.r_[sp["anchors_mm"]["back_lever_from_C"], 0.0, 1.0]
+    fixed = np.r_[sp["anchors_mm"]["arm_plate"], 0.0, 1.0]
+    lengths = []
+    for i in range(len(phases)):
+        m = np.array(UsdGeom.Xformable(prim).ComputeLocalToWorldTransform(Usd.TimeCode(i))).T
+        start, end = m @ np.array([0.0, 0.0, 0.0, 1.0]), m @ np.array([sp["installed_length_mm"], 0.0, 0.0, 1.0])
+        pin_lever = poses["arm1/back_duckbill_plate"].matrices()[i] @ lever
+        pin_fixed = poses["arm1/arm_plate"].matrices()[i] @ fixed
+        assert np.allclose(start[:2], pin_fixed[:2], atol=1e-6) and np.allclose(end[:2], pin_lever[:2], atol=1e-6)
+        lengths.append(float(np.hypot(*(end - start)[:2])))
+    # closed it is at its installed length; open (100 deg) it is longer by the stroke it takes
+    assert lengths[0] == pytest.approx(sp["installed_length_mm"])
+    assert max(lengths) == pytest.approx(sp["installed_length_mm"] + sp["max_extension_mm"]
+                                         - (sp["installed_length_mm"] - sp["free_length_mm"]), abs=0.05)

@@ -55,8 +55,10 @@ def _glb_pose(doc: pygltflib.GLTF2, blob: bytes, node: int, t: float) -> tuple[n
                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
     m = np.eye(4)
-    m[:3, :3], m[:3, 3] = rot, trs["translation"]
-    return m, bool(trs["scale"][0] > 0.5)
+    shown = bool(trs["scale"][0] > 0.5)
+    # a shown node's scale is 1, or a spring's stretch along its axis (a hidden one's is 0)
+    m[:3, :3], m[:3, 3] = (rot @ np.diag(trs["scale"]) if shown else rot), trs["translation"]
+    return m, shown
 
 
 @pytest.mark.parametrize("name", MECHANISMS)

@@ -102,6 +102,14 @@ def glb_bytes(assembly: Assembly, *, phases_deg: np.ndarray, period_s: float,
                                                          interpolation="LINEAR"))
                 anim.channels.append(gl.AnimationChannel(sampler=len(anim.samplers) - 1,
                                                          target=gl.AnimationChannelTarget(node=n, path=path)))
+        if pose.stretch is not None:          # a spring: scaled along its axis at every key
+            node.scale = [float(pose.stretch[0]), 1.0, 1.0]
+            if len(ph) > 1:
+                values = np.column_stack([pose.stretch, np.ones(len(ph)), np.ones(len(ph))]).astype(np.float32)
+                anim.samplers.append(gl.AnimationSampler(input=times, output=buf.add(values, "VEC3"),
+                                                         interpolation="LINEAR"))
+                anim.channels.append(gl.AnimationChannel(sampler=len(anim.samplers) - 1,
+                                                         target=gl.AnimationChannelTarget(node=n, path="scale")))
         if part.name in windows and len(ph) > 1:
             shown = visible(ph, windows[part.name]).astype(np.float32)
             anim.samplers.append(gl.AnimationSampler(input=times, output=buf.add(

@@ -74,6 +74,11 @@ def build_stage(assembly: Assembly, path: Path, *, phases_deg: np.ndarray | None
         xf = UsdGeom.Xform.Define(stage, ppath)
         pose = poses[part.name]
         t_op, r_op = xf.AddTranslateOp(), xf.AddRotateZOp()
+        if pose.stretch is not None:             # a spring: scaled along its axis, then placed
+            s_op = xf.AddScaleOp()
+            for i in range(len(ph) if animated else 1):
+                s_op.Set(Gf.Vec3f(float(pose.stretch[i]), 1.0, 1.0), Usd.TimeCode(i) if animated else
+                         Usd.TimeCode.Default())
         moves = animated and (np.ptp(pose.translate, axis=0).max() > 0 or np.ptp(pose.rotate_z) > 0)
         if moves:
             for i in range(len(ph)):

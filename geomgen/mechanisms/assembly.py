@@ -30,10 +30,13 @@ class Placement:
 
 @dataclass(frozen=True)
 class Poses:
-    """A part's placements at n phases: translate (n, 3) mm, then turn about z (n,) deg."""
+    """A part's placements at n phases: translate (n, 3) mm, then turn about z (n,) deg; a part
+    that stretches (a spring) also scales its local x by ``stretch`` (n,) before that.  The
+    sweep never checks a part that stretches: its transforms here are rigid."""
 
     translate: np.ndarray
     rotate_z: np.ndarray
+    stretch: np.ndarray | None = None
 
     @cached_property
     def cos_sin(self) -> tuple[np.ndarray, np.ndarray]:

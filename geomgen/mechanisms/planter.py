@@ -205,7 +205,8 @@ class Layout:
             turn per carrier turn.  idler_ratio: the idler's.  mesh_sun, mesh_planet: each
             arm's idler and planet turn at phase 0 that mesh them.  C, D: the lever pivots in
             the arm frame.  layers: the z layers.  plugs: name -> (spacing, arm, planting
-            info).  omega: carrier speed, rad/s.
+            info).  omega: carrier speed, rad/s.  spring: the spring's fixed pin (arm frame),
+            its pin on the back lever (from C) and its length closed, mm.
     """
 
     Rd: float
@@ -219,6 +220,7 @@ class Layout:
     layers: Layers
     plugs: dict[str, tuple[float, int, dict]]
     omega: float
+    spring: tuple[tuple[float, float], tuple[float, float], float] | None = None
 
 
 def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[str, Poses]) -> None:
@@ -237,7 +239,14 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     zero = np.zeros(n)
     out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
     out[f"arm{k}/funnel"] = Poses(np.column_stack([B, zero]), arm_turn)
-    out[f"arm{k}/spring"] = Poses(np.column_stack([B, zero]), arm_turn)
+    if lay.spring is not None:
+        # from the arm plate's pin to the back lever's, stretched as the jaws open
+        (fx, fy), (lx, ly), closed = lay.spring
+        c, s_ = np.cos(-st["theta1"]), np.sin(-st["theta1"])
+        to = np.column_stack([lay.C[0] + c * lx - s_ * ly - fx, lay.C[1] + s_ * lx + c * ly - fy])
+        out[f"arm{k}/spring"] = Poses(np.column_stack([B[:, 0] + fx, B[:, 1] + fy, zero]),
+                                      np.degrees(np.arctan2(to[:, 1], to[:, 0])) + arm_turn,
+                                      np.hypot(to[:, 0], to[:, 1]) / closed)
     out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
     out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
     cpos = np.column_stack([B[:, 0] + lay.C[0], B[:, 1] + lay.C[1], zero])
@@ -431,14 +440,18 @@ def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSp
     }
 
 
-def _layout(p: PlanterParams, g: kin.ArmGeometry, a1: float, plugs: dict, omega: float) -> Layout:
+def _layout(p: PlanterParams, g: kin.ArmGeometry, a1: float, plugs: dict, omega: float,
+            spring: dict | None = None) -> Layout:
     gt = p.gear_train
     mesh_sun = tuple(math.degrees(mesh_rotation(gt.z_sun, 0.0, gt.z_idler, math.radians(180.0 * (k - 1))))
                      for k in (1, 2))
     mesh_planet = tuple(math.degrees(mesh_rotation(gt.z_idler, math.radians(mesh_sun[k - 1]), gt.z_planet,
                                                    math.radians(180.0 * (k - 1)))) for k in (1, 2))
     return Layout(gt.Rd, a1, planet_turn_ratio(p), 1.0 + gt.z_sun / gt.z_idler, (mesh_sun[0], mesh_sun[1]),
-                  (mesh_planet[0], mesh_planet[1]), g.C, g.D, _layers(p), plugs, omega)
+                  (mesh_planet[0], mesh_planet[1]), g.C, g.D, _layers(p), plugs, omega,
+                  None if spring is None else (tuple(spring["anchors_mm"]["arm_plate"]),
+                                               tuple(spring["anchors_mm"]["back_lever_from_C"]),
+                                               spring["installed_length_mm"]))
 
 
 def build(p: PlanterParams) -> Assembly:
@@ -463,7 +476,7 @@ def build(p: PlanterParams) -> Assembly:
     paths = _tip_paths(p, g, list(p.operation.spacings), omega)
     plug_parts, plug_info = _plugs(p, paths)
     parts = [*_train_parts(p, specs, a1, layers), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
-    motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega))
+    motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega, spring))
     metrics, references = planter_metrics(p, g, paths, state0, omega)
     _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
     metrics["spring"] = spring

@@ -234,26 +234,21 @@ def with_spring(p: PlanterParams, bodies: dict[str, Part], spring: dict, layers)
     lever's layer)."""
     from geomgen.parts.solid import cylinder_z, part_from_manifold
     tol = p.output.tolerance
-    g = kin.ArmGeometry(p.arm.L1, p.arm.L2, p.arm.L3, p.arm.L4, math.radians(p.arm.alpha), math.radians(p.arm.beta),
-                        p.arm.C, p.arm.D)
     fx, fy = spring["anchors_mm"]["arm_plate"]
     lx, ly = spring["anchors_mm"]["back_lever_from_C"]
     out = dict(bodies)
     out["arm_plate"] = _with_pin(bodies["arm_plate"], fx, fy, layers.arm[0], layers.back[1], tol)
     out["back_duckbill_plate"] = _with_pin(bodies["back_duckbill_plate"], lx, ly, layers.back[0], layers.back[1],
                                            tol)
-    # the envelope between the pins at closed, along the spring's axis, in the back layer's middle
-    a = np.array([fx, fy])
-    b = np.array([g.C[0] + lx, g.C[1] + ly])
-    axis = b - a
-    length = float(np.hypot(*axis))
+    # the envelope between the pins at closed, in its own frame: from the fixed pin along +x,
+    # in the back layer's middle (the motion turns it to the lever's pin and stretches it)
+    length = spring["installed_length_mm"]
     r = (spring["coil_D_mm"] + spring["wire_d_mm"]) / 2.0
     z_mid = (layers.back[0] + layers.back[1]) / 2.0
-    env = cylinder_z(r, 0.0, length, tol).rotate((0.0, 90.0, 0.0)).rotate(
-        (0.0, 0.0, math.degrees(math.atan2(axis[1], axis[0])))).translate((fx, fy, z_mid))
+    env = cylinder_z(r, 0.0, length, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z_mid))
     part = part_from_manifold("spring", env, profile=None, thickness=0.0, color=(0.8, 0.5, 0.1), kind="spring")
     from dataclasses import replace
     from geomgen.parts.shape import Rod, Shape
-    shape = Shape((Rod(r, (fx, fy, z_mid), (float(b[0]), float(b[1]), z_mid)),))
+    shape = Shape((Rod(r, (0.0, 0.0, z_mid), (length, 0.0, z_mid)),))
     out["spring"] = replace(part, shape=shape, catalogue=spring["designation"])
     return out
