@@ -23,18 +23,30 @@ from shapely import affinity
 from geomgen.parts.solid import Part, to_manifold
 
 
+SLIVER_MM2 = 1e-6
+"""Rings of a projection with less area than this (mm^2) are slivers, left out (manifold3d
+3.0 gives a few, of zero area, for a bent sheet seen edge-on)."""
+
+
 def outline(solid: m3d.Manifold) -> shapely.Geometry:
-    """The outline (x-y, mm) of a solid seen along z, as one shapely geometry."""
+    """The outline (x-y, mm) of a solid seen along z, as one polygonal shapely geometry."""
     rings = [np.asarray(r, dtype=float) for r in solid.project().to_polygons()]
-    rings = [r for r in rings if len(r) >= 3]
-    if not rings:
+    polys = [_areas(shapely.make_valid(shapely.Polygon(r))) for r in rings if len(r) >= 3]
+    polys = sorted((q for q in polys if q.area >= SLIVER_MM2), key=lambda q: -q.area)
+    if not polys:
         return shapely.Polygon()
     # rings nest properly (outer, hole, island ...): even-odd fill is a symmetric difference
-    polys = sorted((shapely.Polygon(r) for r in rings), key=lambda p: -p.area)
     out = polys[0]
-    for p in polys[1:]:
-        out = shapely.symmetric_difference(out, p)
-    return out
+    for q in polys[1:]:
+        out = shapely.symmetric_difference(out, q)
+    return _areas(out)
+
+
+def _areas(geom: shapely.Geometry) -> shapely.Geometry:
+    """The polygonal parts of a geometry, as one (a difference or a repair can leave a stray
+    line or point where rings touch; only the areas count)."""
+    areas = [g for g in shapely.get_parts(geom) if g.geom_type in ("Polygon", "MultiPolygon") and not g.is_empty]
+    return shapely.union_all(areas) if areas else shapely.Polygon()
 
 
 def _slices(part: Part, z0: float, z1: float, band: float | None = None

@@ -436,7 +436,9 @@ def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSp
                 "min_convex_working_radius_mm": cam.min_convex_working_radius, "undercut": cam.undercut},
         "designed_joints_not_swept": ["each arm's push rod roller on its cam", "push rod end F on lever CF",
                                       "pin E in the front plate's slot", "pivots C and D on the arm plate",
-                                      "arm plate on its planet shaft"],
+                                      "arm plate on its planet shaft",
+                                      "each shell's lug on its duckbill plate (fixed; its screws not modelled)",
+                                      "the tension spring between its pins (it stretches)"],
     }
 
 

@@ -71,9 +71,9 @@ def group(parts: list[Part], materials: dict[str, str]) -> follower.Group:
     for part in parts:
         mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
         rho = density(materials[part.kind])
-        m = mesh.volume * rho * 1e-9
-        c = np.asarray(mesh.center_mass)
-        izz = float(mesh.moment_inertia[2, 2]) * rho * 1e-15 + m * (c[0] ** 2 + c[1] ** 2) * 1e-6
+        m = float(mesh.volume) * rho * 1e-9
+        c = np.asarray(mesh.center_mass, dtype=float)
+        izz = float(mesh.moment_inertia[2, 2]) * rho * 1e-15 + m * float(c[0] ** 2 + c[1] ** 2) * 1e-6
         mass, inertia, moment = mass + m, inertia + izz, moment + m * c[:2]
     centre = moment / mass if mass > 0 else moment
     return follower.Group(mass, inertia, (float(centre[0]), float(centre[1])))

@@ -74,7 +74,7 @@ class Duckbill(Table):
                                                              "(web and two side walls)")
     thickness: Length = Field(description="shell sheet thickness, mm")
     width: Length = Field(description="duckbill width across the row plane (outside the side walls), mm")
-    joint_gap: SmallLength = Field(0.3, description="gap between the closed jaws at their joint, mm")
+    joint_gap: SmallLength = Field(1.0, description="gap between the closed jaws at their joint, mm")
     mouth_below_pivot: Length = Field(6.0, description="the shells' mouth lies this far below the lower pivot, mm")
     lug_height: Length = Field(12.0, description="the near wall's lug (fixing flange) above the mouth, mm")
     lug_hole: Length = Field(4.5, description="bolt hole diameter in the lug, mm (M4 clearance, ISO 273 medium)")
