@@ -153,7 +153,9 @@ def spring_design(p: PlanterParams, g: kin.ArmGeometry, parts: dict[str, Part], 
     demand = -(free["inertia"] - free["body"])
     length, dl = follower.anchor_path(g, state["s"], fixed_at(nominal), lever)
     if np.any(dl <= 0.0):
-        raise ValueError("the spring's anchors do not stretch it as the jaws open")
+        raise ParamError("the tension spring's anchors (on the arm plate and the back lever between C and F) "
+                         "would not stretch it as the jaws open with this lever", key="arm.alpha",
+                         allowed="a lever CF that leans so that F moves forward as the jaws open")
     sp = p.spring
     if sp is None:
         need = (SAFETY * np.maximum(demand, 0.0) + FLOOR_N) / dl
