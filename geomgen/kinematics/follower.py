@@ -72,9 +72,16 @@ def rod_force(g: kin.ArmGeometry, *, s: np.ndarray, h1: np.ndarray, h2: np.ndarr
         (n,) N, and ``dl_ds`` is left to the caller (see ``spring_lever``).
     """
     th1, th2, j1, j2 = jacobians(g, s)
-    M = rod_mass + back.inertia * (j1 * 1e3) ** 2 + front.inertia * (j2 * 1e3) ** 2   # rad/m
-    ds = np.gradient(s)
-    dM = np.divide(np.gradient(M), ds * 1e-3, out=np.zeros_like(M), where=np.abs(ds) > 1e-12)   # kg/m
+
+    def mass(j1: np.ndarray, j2: np.ndarray) -> np.ndarray:
+        """The train's mass along s, kg (the turns per s in rad/m)."""
+        return rod_mass + back.inertia * (j1 * 1e3) ** 2 + front.inertia * (j2 * 1e3) ** 2
+
+    M = mass(j1, j2)
+    h = 1e-4                                   # mm: M'(s) by central differences in s itself
+    _, _, j1p, j2p = jacobians(g, s + h)
+    _, _, j1m, j2m = jacobians(g, s - h)
+    dM = (mass(j1p, j2p) - mass(j1m, j2m)) / (2.0 * h * 1e-3)                          # kg/m
     sdot, sddot = omega * h1 * 1e-3, omega ** 2 * h2 * 1e-3                           # m/s, m/s^2
     inertia = M * sddot + 0.5 * dM * sdot ** 2
     f = np.column_stack([np.zeros(len(s)), np.full(len(s), -G)]) - accel_frame       # per kg, in the arm frame
