@@ -42,8 +42,9 @@ TIGHTEN_BUDGET = 400
 """Distance queries a pair may spend raising its certificate to the tolerance."""
 FALLBACK_BUDGET = 1600
 """Further distance queries a pair may spend when, after ``TIGHTEN_BUDGET``, its certificate
-still lies below the guarantee's floor (``tolerance.certified_floor``); a pair still short
-after them is named in the report as not certified to the tolerance."""
+still lies below the guarantee's floor (``tolerance.certified_floor``), to bring it halfway
+from the floor to the goal; a pair still short after them is named in the report as not
+certified to the tolerance."""
 SCAN_BUDGET = 16
 """Sampling phases a pair may measure after the walk, where its certificate is weakest first."""
 
@@ -473,7 +474,10 @@ def tighten(pc: PairState, nodes: list[Node], b: list[float], S: np.ndarray, w0:
             ring = planar_walk.chain(pc.dense_bound(i, j), segments[i - w0:j - w0])
             heapq.heappush(heap, (max(bound, ring), u, v, True))
             continue
-        if j - i <= 1 or (spent >= TIGHTEN_BUDGET and (bound >= certified_floor(best) + pc.slack
+        # past the budget, only what lies below the floor goes on (to halfway from the floor to
+        # the goal, so that rounding never decides), within the fallback budget
+        halfway = (certified_floor(best) + certified_goal(best)) / 2.0 + pc.slack
+        if j - i <= 1 or (spent >= TIGHTEN_BUDGET and (bound >= halfway
                                                       or spent >= TIGHTEN_BUDGET + FALLBACK_BUDGET)):
             final.append(bound)                   # as far as it goes
             continue
