@@ -466,13 +466,15 @@ def build(p: PlanterParams) -> Assembly:
     gt = p.gear_train
     g = arm_geometry(p)
     specs, a1, a2 = _train(p)
-    state0 = arm_state(p, np.arange(0.0, 360.0, STATE_STEP))
+    state_phases = np.arange(0.0, 360.0, STATE_STEP)
+    state0 = arm_state(p, state_phases)
     cam, warnings = _cam(p, g)
     layers = _layers(p)
     bodies = _arm_bodies(p, g, cam, state0, layers)
     omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
     spring = spring_design(p, g, bodies, part_materials(p.manufacturing, ("plate", "duckbill")),
-                           cam.phase_deg, cam.pressure_angle_deg, omega)
+                           cycle=cam_cycle(p), phases=state_phases, state=state0, cam_phase=cam.phase_deg,
+                           pressure_deg=cam.pressure_angle_deg, omega=omega)
     bodies = with_spring(p, bodies, spring, layers)
     arm_parts = _arm_parts(bodies)
     paths = _tip_paths(p, g, list(p.operation.spacings), omega)

@@ -21,6 +21,7 @@ import numpy as np
 import trimesh
 
 from geomgen.kinematics import follower
+from geomgen.kinematics.cam import CamCycle, lift
 from geomgen.kinematics import planter as kin
 from geomgen.params.errors import ParamError
 from geomgen.params.planter import PlanterParams
@@ -125,21 +126,20 @@ def _size(need: np.ndarray, stretch: np.ndarray, installed: float) -> tuple[floa
                      allowed="a lower planting rate")
 
 
-def spring_design(p: PlanterParams, g: kin.ArmGeometry, parts: dict[str, Part], materials: dict[str, str],
-                  cam_phase: np.ndarray, pressure_deg: np.ndarray, omega: float) -> dict:
+def spring_design(p: PlanterParams, g: kin.ArmGeometry, parts: dict[str, Part], materials: dict[str, str], *,
+                  cycle: CamCycle, phases: np.ndarray, state: dict[str, np.ndarray], cam_phase: np.ndarray,
+                  pressure_deg: np.ndarray, omega: float) -> dict:
     """The spring, its anchors and its figures (``metrics.spring``), sized unless given.
 
     Args:
         parts: one arm's parts in their own frames (push rod, both duckbill plates and shells).
         materials: the material of each part family.
+        cycle: the cam law.  phases: (n,) phases over one turn, deg, and ``state`` the arm's
+            state there (``planter.arm_state``).
         cam_phase, pressure_deg: the cam's pressure angle (deg) at phases (deg).
         omega: carrier speed, rad/s.
     """
-    from geomgen.kinematics.cam import lift
-    from geomgen.mechanisms.planter import arm_state, cam_cycle
-    phases = np.arange(0.0, 360.0, 0.25)
-    state = arm_state(p, phases)
-    _, h1, h2 = lift(cam_cycle(p), phases)
+    _, h1, h2 = lift(cycle, phases)
     F0 = (g.C[0] - g.L2 * math.cos(g.alpha), g.C[1] + g.L2 * math.sin(g.alpha))
     lever = ((F0[0] - g.C[0]) * (1.0 - LEVER_SHARE), (F0[1] - g.C[1]) * (1.0 - LEVER_SHARE))
     lever_world = (g.C[0] + lever[0], g.C[1] + lever[1])
