@@ -16,6 +16,8 @@ from geomgen.export.plots import plot_clearances
 from geomgen.interference.report import clearance_curves, short_warnings, summary
 from geomgen.interference.result import PairResult
 from geomgen.interference.sweep import sweep
+from geomgen.joints.check import SeatVerdict, check_joints
+from geomgen.joints.report import check_rows, failed_seats, joint_rows, shaft_rows
 from geomgen.export.oserrors import WriteError, write_error
 from geomgen.export.report import report_data, sha256_file, write_report_json, write_report_md
 from geomgen.manufacturing.bom import bom_rows
@@ -123,6 +125,9 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     progress("interference sweep")
     with tm.stage("sweep"):
         results = sweep(assembly, phases, progress=progress, workers=sweep_workers() if workers is None else workers)
+        # the joints the sweep does not walk: each seat followed over the cycle; one that fails collides
+        verdicts = check_joints(assembly, assembly.joints)
+        results = [*results, *failed_seats(verdicts)]
     after_sweep = registry.get(assembly.mechanism).after_sweep
     if after_sweep is not None:
         with tm.stage("parts"):
@@ -136,7 +141,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     try:
         report = _write_all(assembly, params, tmp, formats=() if report_only else formats,
                             source=Path(params_path).name, progress=progress,
-                            results=results, phases=phases, workshop=workshop, timings=tm)
+                            results=results, phases=phases, workshop=workshop, timings=tm, verdicts=verdicts)
         with tm.stage("commit"):
             folder.commit(tmp, target, [f["path"] for f in report["files"]] + ["report.json"])
     except ParamError as exc:
@@ -254,7 +259,7 @@ def _write_workshop(assembly: Assembly, params: Params, tmp: Path, workshop: Wor
 
 def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...],
                source: str, progress: Progress, results: list[PairResult], phases: np.ndarray,
-               workshop: Workshop, timings: Timings) -> dict:
+               workshop: Workshop, timings: Timings, verdicts: list[SeatVerdict]) -> dict:
     tol, tm = params.output.tolerance, timings
     view = _usd_options(assembly, params, results)      # the animation, for the USD and report.html
     files: list[dict[str, str]] = []
@@ -295,13 +300,13 @@ def _write_all(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[
     with tm.stage("report"):
         return _write_report(assembly, params, tmp, formats=formats, source=source, progress=progress,
                              results=results, phases=phases, workshop=workshop, files=files, record=record,
-                             step_rows=step_rows, view=view, tm=tm)
+                             step_rows=step_rows, view=view, tm=tm, verdicts=verdicts)
 
 
 def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tuple[str, ...], source: str,
                   progress: Progress, results: list[PairResult], phases: np.ndarray, workshop: Workshop,
                   files: list[dict[str, str]], record: Record, step_rows: list[dict], view: dict,
-                  tm: Timings) -> dict:
+                  tm: Timings, verdicts: list[SeatVerdict]) -> dict:
     """The plots, bom.csv (generate), report.md, report.html and report.json; returns the report data."""
     tol = params.output.tolerance
     images = []
@@ -318,6 +323,8 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
     progress("report")
     data = report_data(assembly, params.model_dump(mode="json"), source, files,
                        interference=summary(results, phases))
+    data["interference"]["joint_checks"] = check_rows(verdicts)
+    data["warnings"] += [v.message() for v in verdicts if not v.holds]
     data["warnings"] += short_warnings(data["interference"]["stats"]["uncertified_pairs"])
     data["warnings"] += unrouted_warnings(workshop)
     files_of: dict[str, list[str]] = {}                 # what the workshop makes each part from
@@ -326,6 +333,8 @@ def _write_report(assembly: Assembly, params: Params, tmp: Path, *, formats: tup
             files_of.setdefault(f["part"], []).append(f["path"])
     bom = bom_rows(assembly, workshop, files_of)
     data["manufacturing"] = manufacturing_section(workshop, params, files_of, bom=bom, step_solids=step_rows)
+    data["manufacturing"]["joints"] = joint_rows(assembly)
+    data["manufacturing"]["shafts"] = shaft_rows(assembly)
     if formats:                                   # generate; check writes the report alone
         from geomgen.export.workshop import write_bom_csv
         with tm.stage("bom"):

@@ -9,6 +9,7 @@ from typing import Any
 
 from geomgen import __version__
 from geomgen.export.oserrors import write_text
+from geomgen.joints.report import joints_md
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.provenance import provenance
 
@@ -232,6 +233,9 @@ def write_report_md(data: dict[str, Any], path: Path, *, images: list[tuple[str,
             out += _rows_table(k, rows, data["references"].get(k))
     out += _interference_md(data.get("interference"))
     out += _workshop_md(data.get("manufacturing"))
+    mf = data.get("manufacturing") or {}
+    out += joints_md(mf.get("joints", []), mf.get("shafts", []),
+                     (data.get("interference") or {}).get("joint_checks", []))
     out += ["## Parts", "", "| part | kind | volume (mm³) | triangles |", "|---|---|---|---|"]
     out += [f"| {p['name']} | {p['kind']} | {p['volume_mm3']:.1f} | {p['triangles']} |" for p in data["parts"]]
     out += ["", "## Files", "", "| file | kind | part |", "|---|---|---|"]

@@ -70,7 +70,7 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
             add(key, _item_name(r.part), "print", r.material, size, r.part, files)
             dowels += r.printed.dowels
         elif r.process == "bought":
-            add(("bought", r.catalogue), r.catalogue, "bought", "", "", r.part, files)
+            add(("bought", r.catalogue), r.catalogue, "bought", "", "", r.part, files, count=part.count)
         elif not r.fits:
             add(("unrouted", r.part), _item_name(r.part), r.process, r.material, "does not fit: " + r.note, r.part, [])
         for cut in r.stock:

@@ -112,6 +112,8 @@ class Assembly:
             the roller on the cam): each makes ``check`` and ``generate`` exit 1.
         data: the mechanism's own typed data for its plots (a dataclass of its module, such
             as ``SeedMeterData``), not written to report.json; None if it has none.
+        joints: every joint (``geomgen.joints.model.Joint``), with the seats the joint check follows.
+        stacks: each shaft's axial stack (``geomgen.joints.stack.Stack``).
     """
 
     mechanism: str
@@ -125,6 +127,8 @@ class Assembly:
     cycle_deg: float = 360.0
     data: Any = None
     failures: tuple[str, ...] = ()
+    joints: tuple[Any, ...] = ()
+    stacks: tuple[Any, ...] = ()
 
     @property
     def placements(self) -> dict[str, Placement]:

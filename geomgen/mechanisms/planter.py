@@ -27,6 +27,7 @@ import shapely
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms import planter_joints as pj
 from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
@@ -152,16 +153,12 @@ Z_GAP = 1.0
 """Axial gap between the stacked gears, arm plate, cam, lever and front plate, mm."""
 SHEET_GAP = 2.0
 """Axial gap between the front plate and the duckbill shells, mm."""
-SHAFT_WALL = 2.0
-"""Shaft bores are this much wider in radius than the pins, mm."""
 CARRIER_MARGIN = 6.0
 """The carrier bar reaches this far past the planets' tip circles, mm."""
 ARM_HULL_R, LEVER_HULL_R, FRONT_HULL_R = 12.0, 7.0, 9.0
 """Rounding of the arm plate, the back lever plate and the front plate about their points, mm."""
 FRONT_REACH, SLOT_SLACK = 8.0, 0.5
 """The front plate reaches this far past the slot, which is this much longer each end than pin E travels, mm."""
-CAM_BORE_R = 3.0
-"""Radius of the cam's bore, mm."""
 ROD_W = 8.0
 """Width of the push rod, mm."""
 MIN_CAM_BASE = 2.0
@@ -248,6 +245,15 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
                                       np.degrees(np.arctan2(to[:, 1], to[:, 0])) + arm_turn,
                                       np.hypot(to[:, 0], to[:, 1]) / closed)
     out[f"arm{k}/cam"] = Poses(np.column_stack([B, zero]), -ph + 180.0 * (k - 1))
+    # the cam shaft is pressed into the carrier; the bearing turns with the planet, the screws
+    # and spacers with the arm plate
+    out[f"arm{k}/cam_shaft"] = out[f"arm{k}/cam"]
+    out[f"arm{k}/planet_bearing"] = out[f"arm{k}/planet_gear"]
+    out[f"arm{k}/arm_screws"] = out[f"arm{k}/spacers"] = out[f"arm{k}/arm_plate"]
+    out[f"arm{k}/pin_C"] = out[f"arm{k}/pin_D"] = out[f"arm{k}/guide_pins"] = out[f"arm{k}/arm_plate"]
+    out[f"arm{k}/spring_pin_arm"] = out[f"arm{k}/arm_plate"]
+    out[f"idler_shaft_{k}"] = Poses(np.column_stack([I, zero]), -ph)
+    out[f"idler_bearing_{k}"] = out[f"idler_{k}"]
     out[f"arm{k}/push_rod"] = Poses(np.column_stack([B[:, 0] + st["s"], B[:, 1], zero]), arm_turn)
     cpos = np.column_stack([B[:, 0] + lay.C[0], B[:, 1] + lay.C[1], zero])
     dpos = np.column_stack([B[:, 0] + lay.D[0], B[:, 1] + lay.D[1], zero])
@@ -255,6 +261,7 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     front = np.degrees(st["theta2"]) + arm_turn
     out[f"arm{k}/back_duckbill_plate"] = Poses(cpos, back)
     out[f"arm{k}/back_duckbill"] = Poses(cpos, back)
+    out[f"arm{k}/pin_E"] = out[f"arm{k}/spring_pin_lever"] = Poses(cpos, back)
     out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
     out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
 
@@ -265,7 +272,8 @@ def planter_motion(p: PlanterParams, lay: Layout, phase_deg: np.ndarray) -> dict
     ph = np.asarray(phase_deg, dtype=float)
     n = len(ph)
     out = {"sun_gear": fixed((0.0, 0.0, lay.layers.gear[0]), 0.0, n),
-           "carrier_plate": Poses(np.tile([0.0, 0.0, lay.layers.car[0]], (n, 1)), -ph)}
+           "carrier_plate": Poses(np.tile([0.0, 0.0, lay.layers.car[0]], (n, 1)), -ph),
+           "sun_shaft": fixed((0.0, 0.0, 0.0), 0.0, n), "carrier_bearing": Poses(np.zeros((n, 3)), -ph)}
     for k in (1, 2):
         _arm_poses(p, lay, k, ph, out)
     z_row = (lay.layers.sheet[0] + lay.layers.sheet[1]) / 2.0
@@ -312,22 +320,21 @@ def _cam(p: PlanterParams, g: kin.ArmGeometry) -> tuple[CamProfile, list[str]]:
 
 
 def _train_parts(p: PlanterParams, specs: tuple[GearSpec, GearSpec, GearSpec], a1: float,
-                 lay: Layers) -> list[Part]:
-    """Sun, both idlers, both planets and the carrier bar through A and both B."""
-    gt, dk, tol = p.gear_train, p.duckbill, p.output.tolerance
-    pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
+                 lay: Layers, plan: pj.Plan) -> list[Part]:
+    """Sun, both idlers, both planets and the carrier bar through A and both B, with their
+    bores, bearing seats and tapped holes (``planter_joints``), and the train's shafts and bearings."""
+    gt, tol = p.gear_train, p.output.tolerance
     gears = {}
     for key, spec in zip(("sun_gear", "idler", "planet"), specs):
         outline, _ = gear_outline(spec, tol)
-        prof = PlateProfile(outline, circles=(Circle(0.0, 0.0, dk.pin_diameter / 2.0 + SHAFT_WALL),),
-                            label=f"{key} m{gt.m:g} z{spec.z}")
+        prof = PlateProfile(outline, circles=tuple(pj.gear_circles(plan, key)), label=f"{key} m{gt.m:g} z{spec.z}")
         gears[key] = extrude_plate(key, prof, gt.b, tol=tol, color=GEAR_COLOR, kind="gear")
     car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(specs[2]).ra + CARRIER_MARGIN)
-    car_holes = [Circle(x, 0.0, pin_r + SHAFT_WALL) for x in (-gt.Rd, -a1, 0.0, a1, gt.Rd)]
     return [gears["sun_gear"], *(replace(gears["idler"], name=f"idler_{k}") for k in (1, 2)),
             *(replace(gears["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)),
-            _plate("carrier_plate", car_poly, car_holes, lay.car[1] - lay.car[0], tol, CARRIER_COLOR,
-                   "plate", "carrier_plate")]
+            _plate("carrier_plate", car_poly, pj.carrier_circles(plan, gt.Rd, a1), lay.car[1] - lay.car[0], tol,
+                   CARRIER_COLOR, "plate", "carrier_plate"),
+            *pj.train_hardware(plan, lay, a1, tol)]
 
 
 def _rel(pt, o) -> tuple[float, float]:
@@ -343,15 +350,15 @@ def _front_plate(p: PlanterParams, g: kin.ArmGeometry, state0: dict[str, np.ndar
     u = np.asarray(_rel(E0, D)) / math.hypot(*_rel(E0, D))
     slot_a = tuple(u * (r_e.min() - SLOT_SLACK))
     slot_b = tuple(u * (r_e.max() + SLOT_SLACK))
-    slot = _band(slot_a, slot_b, 0.0).buffer(pin_r, quad_segs=16) if r_e.max() - r_e.min() > 0 else \
-        shapely.Point(slot_a).buffer(pin_r)
+    # the pin's travel grown by the bore's radius: a line buffered (a zero-width band would be empty)
+    slot = shapely.LineString([slot_a, slot_b]).buffer(pin_r, quad_segs=16)
     front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + FRONT_REACH))], FRONT_HULL_R).difference(slot)
     return _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol,
                   FRONT_COLOR, "plate", "front_duckbill_plate")
 
 
 def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: dict[str, np.ndarray],
-                z: Layers) -> dict[str, Part]:
+                z: Layers, plan: pj.Plan) -> dict[str, Part]:
     """One arm's parts in the arm frame, at their z layers, before they are named per arm."""
     dk, tol, C, D = p.duckbill, p.output.tolerance, g.C, g.D
     pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
@@ -359,36 +366,37 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
     F0 = (C[0] - g.L2 * math.cos(g.alpha), C[1] + g.L2 * math.sin(g.alpha))
     # the pivot pins C and D are pressed into the arm plate: their bores are the pins' own diameter
     press_r = dk.pin_diameter / 2.0
-    arm_plate = _plate("arm_plate", _hull([(0.0, 0.0), C, D], ARM_HULL_R),
-                       [Circle(0.0, 0.0, pin_r + SHAFT_WALL), Circle(*C, press_r), Circle(*D, press_r)],
+    hub = shapely.Point(0.0, 0.0).buffer(max(ARM_HULL_R, pj.arm_hub_radius(plan)), quad_segs=16)
+    arm_plate = _plate("arm_plate", shapely.union_all([hub, _hull([C, D], ARM_HULL_R)]).convex_hull,
+                       [*pj.arm_plate_circles(plan), Circle(*C, press_r), Circle(*D, press_r),
+                        *(Circle(x, 0.0, pj.GUIDE_D / 2.0) for x in pj.GUIDE_X)],
                        dk.plate_thickness, tol, ARM_PLATE_COLOR, "plate", "arm_plate")
     cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
                         np.zeros(len(cam.working)))
-    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, CAM_BORE_R),), label="cam"),
+    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, plan.d / 2.0),), label="cam"),
                              dk.plate_thickness, tol=tol, color=CAM_COLOR, kind="cam")
     rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), ROD_W),
-                                  shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)])
+                                  shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)]
+                                 ).difference(pj.guide_slot(plan, g.s_closed, p.cam.stroke))
     rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, ROD_COLOR, "plate", "push_rod")
     # back duckbill: lever plate C-F-E with a bore at C and a pin at E
     back_plate = _plate("back_plate", _hull([(0.0, 0.0), _rel(F0, C), _rel(E0, C)], LEVER_HULL_R),
-                        [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol, BACK_COLOR, "plate",
-                        "back_duckbill_plate")
-    pin = _pin(*_rel(E0, C), z.back[0], z.front[1], dk.pin_diameter, tol)
-    # the pivot pins C and D stand on the arm plate, through both duckbill plates
-    pivots = [_pin(x, y, z.arm[0], z.front[1], dk.pin_diameter, tol) for x, y in (C, D)]
+                        [Circle(0.0, 0.0, pin_r), Circle(*_rel(E0, C), press_r)], dk.plate_thickness, tol,
+                        BACK_COLOR, "plate", "back_duckbill_plate")
     return {
-        "arm_plate": _merge("arm", [_shift_z(arm_plate, z.arm[0]), *pivots], "arm", ARM_PLATE_COLOR,
-                            profile=arm_plate.profile, thickness=arm_plate.thickness),
+        "arm_plate": _shift_z(replace(arm_plate, kind="arm"), z.arm[0]),
         "cam": _shift_z(cam_part, z.cam[0]),
         "push_rod": _shift_z(rod, z.cam[0]),
-        # pin E stands in the back lever plate (it drives the front plate's slot)
-        "back_duckbill_plate": _merge("back_duckbill_plate", [_shift_z(back_plate, z.back[0]), pin], "plate",
-                                      back_plate.color, profile=back_plate.profile, thickness=back_plate.thickness),
+        "back_duckbill_plate": _shift_z(back_plate, z.back[0]),
+        # the pivot pins C and D, pressed into the arm plate, through both duckbill plates; pin E,
+        # pressed into the back lever, drives the front plate's slot; the push rod's guide pins
+        **pj.pins(plan, z, C, D, _rel(E0, C), tol),
         "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0), z.front[0]),
         # the duckbills: sheet-metal shells that close into one hollow beak, and the funnel
         # above it that catches the plug (``duckbill``)
         **jaw_parts(p, g, z.sheet, (BACK_COLOR, FRONT_COLOR)),
         "funnel": funnel_part(p, g, z.sheet, FUNNEL_COLOR),
+        **pj.arm_hardware(plan, z, tol),
     }
 
 
@@ -434,11 +442,8 @@ def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSp
                 "max_pressure_angle_deg": cam.max_pressure_angle_deg,
                 "pressure_angle_flagged": cam.max_pressure_angle_deg > pw.max_pressure_angle,
                 "min_convex_working_radius_mm": cam.min_convex_working_radius, "undercut": cam.undercut},
-        "designed_joints_not_swept": ["each arm's push rod roller on its cam", "push rod end F on lever CF",
-                                      "pin E in the front plate's slot", "pivots C and D on the arm plate",
-                                      "arm plate on its planet shaft",
-                                      "each shell's lug on its duckbill plate (fixed; its screws not modelled)",
-                                      "the tension spring between its pins (it stretches)"],
+        "joints_checked_not_swept": ["the seats of every joint (joint_checks)", "each arm's rod end on its cam",
+                                     "the tension spring between its pins (it stretches)"],
     }
 
 
@@ -470,7 +475,9 @@ def build(p: PlanterParams) -> Assembly:
     state0 = arm_state(p, state_phases)
     cam, warnings = _cam(p, g)
     layers = _layers(p)
-    bodies = _arm_bodies(p, g, cam, state0, layers)
+    plan = pj.plan(p, carrier_t=layers.car[1] - layers.car[0], gear_b=gt.b, root_r=radii(specs[2]).rf,
+                   cam_r=float(np.max(np.hypot(cam.working[:, 0], cam.working[:, 1]))))
+    bodies = _arm_bodies(p, g, cam, state0, layers, plan)
     omega = 2.0 * math.pi * p.operation.plants_per_min / 60.0 / gt.n_arms
     spring = spring_design(p, g, bodies, part_materials(p.manufacturing, ("plate", "duckbill")),
                            cycle=cam_cycle(p), phases=state_phases, state=state0, cam_phase=cam.phase_deg,
@@ -479,7 +486,7 @@ def build(p: PlanterParams) -> Assembly:
     arm_parts = _arm_parts(bodies)
     paths = _tip_paths(p, g, list(p.operation.spacings), omega)
     plug_parts, plug_info = _plugs(p, paths)
-    parts = [*_train_parts(p, specs, a1, layers), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
+    parts = [*_train_parts(p, specs, a1, layers, plan), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
     motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega, spring))
     metrics, references = planter_metrics(p, g, paths, state0, omega)
     _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
@@ -488,7 +495,8 @@ def build(p: PlanterParams) -> Assembly:
     warnings = [*warnings, *failures]
     return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
                     _derived(p, g, specs, a1, a2, cam), metrics, references,
-                    tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures))
+                    tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures),
+                    pj.joints(plan, g, a1, spring is not None, p.cam.roller_radius), tuple(pj.shaft_stacks(plan, layers)))
 
 
 def _add_catch(metrics: dict, rows: list[dict]) -> None:
@@ -590,6 +598,27 @@ def planter_metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict,
     return metrics, references
 
 
+WITH_PLANET = frozenset({"planet_bearing", "arm_plate", "arm_screws", "spacers", "pin_C", "pin_D", "guide_pins",
+                         "spring_pin_arm"})
+"""An arm's parts fixed to its planet gear (they never move against it)."""
+WITH_CARRIER = frozenset({"cam", "cam_shaft"})
+"""An arm's parts fixed to the carrier."""
+WITHIN_ARM = (("arm_plate", "back_duckbill_plate"), ("arm_plate", "front_duckbill_plate"),
+              ("back_duckbill_plate", "front_duckbill_plate"), ("push_rod", "arm_plate"),
+              ("push_rod", "back_duckbill_plate"), ("push_rod", "front_duckbill_plate"), ("cam", "arm_plate"),
+              ("cam", "back_duckbill_plate"), ("cam_shaft", "arm_plate"), ("arm_screws", "cam"),
+              ("arm_screws", "push_rod"), ("arm_screws", "back_duckbill_plate"),
+              ("back_duckbill", "front_duckbill_plate"), ("front_duckbill", "back_duckbill_plate"),
+              ("pin_C", "front_duckbill_plate"), ("pin_D", "back_duckbill_plate"), ("pin_C", "push_rod"),
+              ("pin_D", "push_rod"), ("pin_E", "arm_plate"), ("pin_E", "push_rod"), ("guide_pins", "cam"),
+              ("guide_pins", "back_duckbill_plate"), ("pin_E", "back_duckbill"), ("pin_C", "back_duckbill"),
+              ("pin_D", "front_duckbill"), ("spring_pin_arm", "cam"), ("spring_pin_arm", "push_rod"),
+              ("spring_pin_arm", "back_duckbill_plate"), ("spring_pin_lever", "arm_plate"),
+              ("spring_pin_lever", "push_rod"), ("spring_pin_lever", "front_duckbill_plate"))
+"""Pairs of one arm that move against each other beside their joints: the parts a joint holds
+must meet nowhere else (the joint's own seats are followed by the joint check)."""
+
+
 def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSpec, ...]:
     pairs: list[PairSpec] = []
     # the spring stretches as the jaws open: its rigid envelope (at its closed length) is not swept
@@ -601,17 +630,22 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
     for k, names in ((1, names1), (2, names2)):
         other = 3 - k
         for a in names:
-            if not a.endswith("arm_plate"):
+            key = a.split("/", 1)[1]
+            if key not in WITH_PLANET:
                 pairs.append(PairSpec(a, f"arm{k}/planet_gear"))
-            pairs += [PairSpec(a, "carrier_plate"), PairSpec(a, "sun_gear"), PairSpec(a, f"idler_{k}"),
+            if key not in WITH_CARRIER:
+                pairs.append(PairSpec(a, "carrier_plate"))
+            pairs += [PairSpec(a, "sun_gear"), PairSpec(a, f"idler_{k}"),
                       PairSpec(a, f"idler_{other}"), PairSpec(a, f"arm{other}/planet_gear")]
         pairs += [PairSpec("sun_gear", f"idler_{k}", "mesh", mesh_period),
                   PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period),
                   # the two jaws of one arm, which close face to face across the joint gap
                   PairSpec(f"arm{k}/back_duckbill", f"arm{k}/front_duckbill")]
+        pairs += [PairSpec(f"arm{k}/{a}", f"arm{k}/{b}") for a, b in WITHIN_ARM]
         # the funnel, fixed to the arm, against what moves on it
         pairs += [PairSpec(f"arm{k}/funnel", f"arm{k}/{q}") for q in
-                  ("back_duckbill", "front_duckbill", "back_duckbill_plate", "front_duckbill_plate", "push_rod", "cam")]
+                  ("back_duckbill", "front_duckbill", "back_duckbill_plate", "front_duckbill_plate", "push_rod", "cam",
+                   "cam_shaft")]
     for name, (_, k, info) in plug_info.items():
         start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
         window = (start + 1.0, min(start + 170.0, 359.999))

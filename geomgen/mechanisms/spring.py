@@ -215,33 +215,43 @@ def spring_failures(spring: dict) -> list[str]:
     return out
 
 
-def _with_pin(part: Part, x: float, y: float, z0: float, z1: float, tol: float) -> Part:
-    """The part with a steel anchor pin along z at (x, y) from z0 to z1, mm (its own frame)."""
+def _with_hole(part: Part, x: float, y: float, z0: float, tol: float) -> Part:
+    """The plate part with a press hole for an anchor pin at (x, y), mm (its own frame; the plate
+    from z0 up)."""
     from dataclasses import replace
 
-    from geomgen.parts.shape import Rod, Shape, StockCut, union
-    from geomgen.parts.solid import cylinder_z, part_from_manifold, to_manifold
-    r = PIN_D_MM / 2.0
-    rod = Rod(r, (x, y, z0), (x, y, z1), StockCut(f"steel rod D{PIN_D_MM:g}", z1 - z0))
-    solid = to_manifold(part) + cylinder_z(r, z0, z1, tol).translate((x, y, 0.0))
-    shape = union(part.shape, Shape((rod,))) if part.shape is not None else None
-    merged = part_from_manifold(part.name, solid, profile=part.profile, thickness=part.thickness, color=part.color,
-                                kind=part.kind, dxf=part.dxf, shape=shape)
-    return replace(merged, tol=part.tol)
+    from geomgen.parts.shape import translated
+    from geomgen.parts.solid import extrude_plate
+    from geomgen.profiles.contour import Circle
+    assert part.profile is not None
+    prof = replace(part.profile, circles=(*part.profile.circles, Circle(x, y, PIN_D_MM / 2.0)))
+    plate = extrude_plate(part.name, prof, part.thickness, tol=tol, color=part.color, kind=part.kind, dxf=part.dxf)
+    v = plate.vertices.copy()
+    v[:, 2] += z0
+    shape = None if plate.shape is None else translated(plate.shape, (0.0, 0.0, z0))
+    return replace(plate, vertices=v, shape=shape)
+
+
+def _anchor_pin(name: str, x: float, y: float, z0: float, z1: float, tol: float) -> Part:
+    """A steel anchor pin along z at (x, y) from z0 to z1, mm, cut from ground dowel rod."""
+    from geomgen.joints.hardware import shaft
+    return shaft(name, PIN_D_MM, z0, z1, tol=tol, zone="m6", xy=(x, y))
 
 
 def with_spring(p: PlanterParams, bodies: dict[str, Part], spring: dict, layers) -> dict[str, Part]:
     """One arm's parts with the spring's anchor pins pressed into the arm plate and the back
-    lever, and the spring (a bought part: its envelope at its closed length, in the back
+    lever (``spring_pin_arm``, ``spring_pin_lever``), and the spring (a bought part: its envelope at its closed length, in the back
     lever's layer)."""
     from geomgen.parts.solid import cylinder_z, part_from_manifold
     tol = p.output.tolerance
     fx, fy = spring["anchors_mm"]["arm_plate"]
     lx, ly = spring["anchors_mm"]["back_lever_from_C"]
     out = dict(bodies)
-    out["arm_plate"] = _with_pin(bodies["arm_plate"], fx, fy, layers.arm[0], layers.back[1], tol)
-    out["back_duckbill_plate"] = _with_pin(bodies["back_duckbill_plate"], lx, ly, layers.back[0], layers.back[1],
-                                           tol)
+    # each pin pressed into its plate: separate parts, so that each plate stays one slab
+    out["arm_plate"] = _with_hole(bodies["arm_plate"], fx, fy, layers.arm[0], tol)
+    out["back_duckbill_plate"] = _with_hole(bodies["back_duckbill_plate"], lx, ly, layers.back[0], tol)
+    out["spring_pin_arm"] = _anchor_pin("spring_pin_arm", fx, fy, layers.arm[0], layers.back[1], tol)
+    out["spring_pin_lever"] = _anchor_pin("spring_pin_lever", lx, ly, layers.back[0], layers.back[1], tol)
     # the envelope between the pins at closed, in its own frame: from the fixed pin along +x,
     # in the back layer's middle (the motion turns it to the lever's pin and stretches it)
     length = spring["installed_length_mm"]

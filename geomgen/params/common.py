@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Protocol
+from typing import Annotated, Any, Literal, Protocol
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
@@ -80,3 +80,15 @@ class MechanismParams(Protocol):
     def manufacturing(self) -> ManufacturingSettings: ...
 
     def model_dump(self, *, mode: str = "python") -> dict[str, Any]: ...
+
+
+class HardwareSettings(Table):
+    """The standard elements the joints use (``[hardware]``); each left out is picked by geomgen,
+    the smallest that fits the bore, the load class and the space, and the report says why."""
+
+    load_class: Literal["light", "medium", "heavy"] = Field(
+        "light", description="bearing load class: light takes any ISO 15 dimension series (18, 19, 10, 02), "
+                             "medium series 10 or 02, heavy series 02")
+    bearing: str | None = Field(None, description="ISO 15 designation of the bearings in the gears, e.g. 61801")
+    carrier_bearing: str | None = Field(None, description="ISO 15 designation of the carrier's bearing, e.g. 61801")
+    screw: Literal["M3", "M4", "M5", "M6", "M8"] = Field("M4", description="thread of the fixing screws (ISO 4762)")

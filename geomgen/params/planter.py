@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
+from geomgen.params.common import HardwareSettings, Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 from geomgen.params.gears import RackSettings
 
 
@@ -129,3 +129,4 @@ class PlanterParams(Table):
     spring: Spring | None = None
     output: OutputSettings = OutputSettings()
     manufacturing: ManufacturingSettings = ManufacturingSettings()
+    hardware: HardwareSettings = HardwareSettings()

@@ -30,6 +30,7 @@ class Part:
         shape: the exact solid in the part frame (CAD, print and stock routes), None for
             parts that are not made (seedlings, plugs, blocks).
         catalogue: for a bought part, what to order (its mesh is the envelope the sweep uses).
+        count: how many of that item the part holds (a set of screws is one part).
     """
 
     name: str
@@ -44,6 +45,7 @@ class Part:
     tol: float = 0.0
     shape: Shape | None = None
     catalogue: str = ""
+    count: int = 1
 
 
 class SolidError(RuntimeError):

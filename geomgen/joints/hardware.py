@@ -1,0 +1,116 @@
+"""Solids of the standard elements, each a ``Part`` with its exact ``Shape``: a shaft cut from
+ground rod, a bearing's and a bush's envelope, a set of socket head cap screws, spacers.
+
+Pure geometry in the frame of the part they move with; z is along the axes, mm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import manifold3d as m3d
+
+from geomgen.joints.tables import Bearing, Bush, Screw
+from geomgen.parts.shape import Prism, Rod, Shape, StockCut
+from geomgen.parts.solid import Part, cross_section, cylinder_z, part_from_manifold
+from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
+
+STEEL = (0.25, 0.25, 0.28)
+BEARING_COLOR = (0.75, 0.72, 0.35)
+SCREW_COLOR = (0.12, 0.12, 0.12)
+
+
+def shaft(name: str, d: float, z0: float, z1: float, *, tol: float, zone: str = "h6",
+          xy: tuple[float, float] = (0.0, 0.0)) -> Part:
+    """A shaft of diameter ``d`` from z0 to z1 at ``xy`` (mm), cut from ground rod of ``zone``.
+
+    Raises:
+        ValueError: z1 <= z0 or d <= 0.
+    """
+    if z1 <= z0 or d <= 0:
+        raise ValueError(f"shaft {name}: needs d > 0 and z1 > z0 (got d = {d:g}, {z0:g} to {z1:g} mm)")
+    x, y = xy
+    rod = Rod(d / 2.0, (x, y, z0), (x, y, z1), StockCut(f"ground steel rod D{d:g} {zone}", round(z1 - z0, 3)))
+    return part_from_manifold(name, cylinder_z(d / 2.0, z0, z1, tol).translate((x, y, 0.0)), profile=None,
+                              thickness=0.0, color=STEEL, kind="shaft", shape=Shape((rod,)))
+
+
+def ring_solid(name: str, r_in: float, r_out: float, z0: float, height: float, *, tol: float, kind: str,
+               color: tuple[float, float, float], catalogue: str = "", stock: StockCut | None = None,
+               xy: tuple[float, float] = (0.0, 0.0)) -> Part:
+    """An annulus r_in..r_out from z0 by ``height`` at ``xy`` (mm): a bearing's or a bush's envelope,
+    a spacer."""
+    x, y = xy
+    prof = PlateProfile(circle_contour(r_out, x, y), circles=(Circle(x, y, r_in),), label="")
+    solid = m3d.Manifold.extrude(cross_section(prof, tol), height).translate((0.0, 0.0, z0))
+    part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=color, kind=kind,
+                              shape=Shape((Prism(prof, z0, height, None, stock),)))
+    return replace(part, catalogue=catalogue)
+
+
+def bearing(name: str, b: Bearing, z0: float, *, tol: float, seal: str = "-2RS",
+            xy: tuple[float, float] = (0.0, 0.0)) -> Part:
+    """A deep-groove ball bearing's envelope (d x D x B) from z0, bought by designation."""
+    return ring_solid(name, b.d / 2.0, b.D / 2.0, z0, b.B, tol=tol, kind="bearing", color=BEARING_COLOR,
+                      catalogue=bearing_designation(b, seal), xy=xy)
+
+
+def bearing_designation(b: Bearing, seal: str = "-2RS") -> str:
+    """``bearing 6001-2RS 12x28x8``."""
+    return f"bearing {b.designation}{seal} {b.d:g}x{b.D:g}x{b.B:g}"
+
+
+def bush(name: str, b: Bush, length: float, z0: float, *, tol: float, xy: tuple[float, float] = (0.0, 0.0)) -> Part:
+    """A copper alloy bush of ISO 4379 form C (d1 x d2 x length) from z0."""
+    return ring_solid(name, b.d1 / 2.0, b.d2 / 2.0, z0, length, tol=tol, kind="bush", color=(0.8, 0.5, 0.2),
+                      catalogue=f"bush ISO 4379 C{b.d1:g}x{b.d2:g}x{length:g} CuSn8P", xy=xy)
+
+
+def screw_length(s: Screw, grip: float, *, tapped: bool) -> float:
+    """The shortest standard ISO 4762 length for a clamped ``grip`` (mm): into a tapped hole it
+    engages 1.5 d of thread; through a nut, the nut's height (0.8 d) and two pitches more.
+
+    Raises:
+        ValueError: no standard length is long enough.
+    """
+    need = grip + (1.5 * s.d if tapped else 0.8 * s.d + 0.5 * s.d)
+    for length in s.lengths:
+        if length >= need - 1e-9:
+            return length
+    raise ValueError(f"no ISO 4762 {s.thread} screw is {need:g} mm long or more")
+
+
+def screws(name: str, s: Screw, length: float, points: list[tuple[float, float]], z_head: float, *,
+           tol: float, up: bool = True) -> Part:
+    """A set of ISO 4762 screws at ``points`` (mm), heads seated on z = z_head, shanks running down
+    (``up``: heads above) by ``length``; bought, one catalogue line with its count."""
+    sign = 1.0 if up else -1.0
+    solids, prims = [], []
+    for x, y in points:
+        h0, h1 = sorted((z_head, z_head + sign * s.k))
+        t0, t1 = sorted((z_head, z_head - sign * length))
+        solids += [cylinder_z(s.dk / 2.0, h0, h1, tol).translate((x, y, 0.0)),
+                   cylinder_z(s.d / 2.0, t0, t1, tol).translate((x, y, 0.0))]
+        prims += [Rod(s.dk / 2.0, (x, y, h0), (x, y, h1)), Rod(s.d / 2.0, (x, y, t0), (x, y, t1))]
+    solid = m3d.Manifold.batch_boolean(solids, m3d.OpType.Add)
+    part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=SCREW_COLOR, kind="screw",
+                              shape=Shape(tuple(prims)))
+    return replace(part, catalogue=f"ISO 4762 {s.thread}x{length:g}", count=len(points))
+
+
+def spacers(name: str, od: float, id_: float, points: list[tuple[float, float]], z0: float, height: float, *,
+            tol: float) -> Part:
+    """Spacer sleeves od x id_ (mm) at ``points`` from z0 by ``height``, cut from steel tube."""
+    stock = StockCut(f"steel tube D{od:g} x {(od - id_) / 2.0:g}", round(height, 3))
+    return merged(name, [ring_solid(name, id_ / 2.0, od / 2.0, z0, height, tol=tol, kind="spacer", color=STEEL,
+                                    stock=stock, xy=p) for p in points])
+
+
+def merged(name: str, parts: list[Part]) -> Part:
+    """Several solids of one kind as one part (disjoint pins), their shapes united."""
+    solid = m3d.Manifold.batch_boolean([m3d.Manifold(m3d.Mesh64(vert_properties=q.vertices.copy(),
+                                                                tri_verts=q.faces.astype("uint64")))
+                                        for q in parts], m3d.OpType.Add)
+    prims = tuple(pr for q in parts if q.shape is not None for pr in q.shape.add)
+    return part_from_manifold(name, solid, profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
+                              shape=Shape(prims))

@@ -1,0 +1,329 @@
+"""The planter's joints built: its shafts, bearings, screws and pins, the holes they need, and
+the joint table with the seats the joint check follows.
+
+Along z (``planter.Layers``): the sun shaft stands in the machine frame's bracket and carries
+the sun gear (pressed) and the carrier (on a bearing).  On the carrier, each idler shaft and
+each cam shaft is pressed in and held by a ring below it; the idler and the planet turn on
+bearings seated in their bores, the arm plate is screwed to its planet over spacers, and the
+cam is pressed onto the top of its cam shaft, so that it turns with the carrier.  The pivot
+pins C and D are pressed into the arm plate and pin E into the back lever (``planter``);
+the push rod slides on two guide pins pressed into the arm plate, through a slot.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from geomgen.joints import fits, hardware, tables
+from geomgen.joints.model import FRAME, Joint, Seat
+from geomgen.joints.select import pick_bearing, standard_length
+from geomgen.joints.stack import Stack, stack_of
+from geomgen.params.errors import GeometryError
+from geomgen.params.planter import PlanterParams
+from geomgen.parts.solid import Part
+from geomgen.profiles.contour import Circle
+
+FRAME_GRIP = 20.0
+"""Length of the sun shaft held in the machine frame's bracket, mm."""
+BOLT_ROOM = 1.5
+"""Radial room between a screw head and the cam's largest radius, and round a tapped hole, mm."""
+SCREW_ANGLES = (90.0, 210.0, 330.0)
+"""Where the arm plate's screws sit round the planet shaft, deg from the push rod's axis."""
+GUIDE_D = 4.0
+"""Diameter of the push rod's guide pins (ISO 2338), mm."""
+GUIDE_X = (45.0, 75.0)
+"""The guide pins' places on the push rod's axis, mm from B."""
+GUIDE_SLACK = 0.5
+"""The guide slot is this much longer each end than the pins travel in it, mm."""
+PRESS, SEAT, SHAFT = "P7", "M7", "h6"
+"""ISO 286 zones: a hub pressed on a shaft, a bearing seat whose outer ring turns, the ground rod."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The planter's standard elements and where they go (mm, deg)."""
+
+    d: float
+    ring: tables.Ring
+    carrier_bearing: tables.Bearing
+    gear_bearing: tables.Bearing
+    screw: tables.Screw
+    screw_len: float
+    bolt_r: float
+    pin_d: float
+    pin_zone: str
+    running: str
+    play: float
+    why: dict[str, str]
+
+
+def plan(p: PlanterParams, *, carrier_t: float, gear_b: float, root_r: float, cam_r: float) -> Plan:
+    """Choose the planter's elements from ``[hardware]`` and the space: the carrier ``carrier_t``
+    thick, gears ``gear_b`` wide with root radius ``root_r``, the cam reaching ``cam_r`` (mm).
+
+    Raises:
+        GeometryError: an element does not fit, naming the key.
+    """
+    hw, dk = p.hardware, p.duckbill
+    d = dk.pin_diameter + 4.0                      # the gears' bores: pin plus twice the shaft wall
+    ring = tables.ring("DIN 471", d)
+    screw = tables.screw(hw.screw)
+    bolt_r = math.ceil((cam_r + screw.dk / 2.0 + BOLT_ROOM) * 2.0) / 2.0
+    if bolt_r + screw.tap_drill / 2.0 + BOLT_ROOM > root_r:
+        raise GeometryError(f"the arm plate's {screw.thread} screws need a bolt circle of radius {bolt_r:g} mm to clear "
+                            f"the cam, past the planet's root circle ({root_r:g} mm)", key="hardware.screw",
+                            allowed="a smaller thread")
+    try:
+        cb, cwhy = pick_bearing(d, width_max=carrier_t - ring.s, outer_max=4.0 * d, load_class=hw.load_class,
+                                designation=hw.carrier_bearing)
+        gb, gwhy = pick_bearing(d, width_max=gear_b - 2.0 * ring.s - 2.0,
+                                outer_max=2.0 * (bolt_r - screw.tap_drill / 2.0 - BOLT_ROOM),
+                                load_class=hw.load_class, designation=hw.bearing)
+    except ValueError as exc:
+        raise GeometryError(str(exc), key="hardware.load_class", allowed="a bearing that fits, or light") from None
+    length = hardware.screw_length(screw, dk.plate_thickness + 1.0, tapped=True)
+    running = fits.nearest_clearance_fit(dk.fit_clearance, dk.pin_diameter, shaft_zone="m6")
+    return Plan(d, ring, cb, gb, screw, length, bolt_r, dk.pin_diameter, "m6", running, dk.fit_clearance,
+                {"carrier_bearing": cwhy, "gear_bearing": gwhy,
+                 "screw": f"{hw.screw} from [hardware]; the shortest ISO 4762 length for the plate, the spacer "
+                          f"and 1.5 d of thread; bolt circle {bolt_r:g} mm clears the cam by {BOLT_ROOM:g} mm",
+                 "running": f"the ISO fit whose clearance holds duckbill.fit_clearance = {dk.fit_clearance:g} mm"})
+
+
+def arm_hub_radius(pl: Plan) -> float:
+    """The arm plate's radius about B, which carries its screws' heads, mm."""
+    return pl.bolt_r + pl.screw.dk / 2.0 + BOLT_ROOM
+
+
+def screw_points(pl: Plan) -> list[tuple[float, float]]:
+    """The arm plate's screws about B (arm frame), mm."""
+    return [(pl.bolt_r * math.cos(math.radians(a)), pl.bolt_r * math.sin(math.radians(a))) for a in SCREW_ANGLES]
+
+
+def carrier_circles(pl: Plan, Rd: float, a1: float) -> list[Circle]:
+    """The carrier's holes: the bearing seat at A, press holes for the idler and cam shafts."""
+    return [Circle(0.0, 0.0, pl.carrier_bearing.D / 2.0), *(Circle(x, 0.0, pl.d / 2.0) for x in (-Rd, -a1, a1, Rd))]
+
+
+def gear_circles(pl: Plan, key: str) -> list[Circle]:
+    """A gear's holes: the sun's press bore; the idler's and planet's bearing seats, and the
+    planet's tapped holes for the arm plate's screws."""
+    if key == "sun_gear":
+        return [Circle(0.0, 0.0, pl.d / 2.0)]
+    seat = [Circle(0.0, 0.0, pl.gear_bearing.D / 2.0)]
+    if key == "planet":
+        seat += [Circle(x, y, pl.screw.tap_drill / 2.0) for x, y in screw_points(pl)]
+    return seat
+
+
+def arm_plate_circles(pl: Plan) -> list[Circle]:
+    """The arm plate's clearance round the cam shaft and its screws' clearance holes (ISO 273 medium)."""
+    return [Circle(0.0, 0.0, pl.d / 2.0 + 1.0), *(Circle(x, y, pl.screw.hole_medium / 2.0) for x, y in screw_points(pl))]
+
+
+def guide_slot(pl: Plan, s_closed: float, stroke: float) -> shapely.Geometry:
+    """The push rod's slot (rod frame: origin at its roller) in which the guide pins run."""
+    r = (GUIDE_D + pl.play) / 2.0
+    a = GUIDE_X[0] - s_closed - stroke - GUIDE_SLACK
+    b = GUIDE_X[1] - s_closed + GUIDE_SLACK
+    return shapely.LineString([(a, 0.0), (b, 0.0)]).buffer(r, quad_segs=16)
+
+
+def pins(pl: Plan, layers, C: tuple[float, float], D: tuple[float, float], E_from_C: tuple[float, float],
+         tol: float) -> dict[str, Part]:
+    """The pivot pins C and D (arm frame) from the arm plate through both duckbill plates, pin E
+    (the back lever's frame) through the front plate's slot, and the two guide pins standing
+    from the arm plate through the push rod's layer; each cut from ground dowel rod (m6)."""
+    d = pl.pin_d
+    out = {f"pin_{n}": hardware.shaft(f"pin_{n}", d, layers.arm[0], layers.front[1], tol=tol, zone="m6", xy=xy)
+           for n, xy in (("C", C), ("D", D))}
+    out["pin_E"] = hardware.shaft("pin_E", d, layers.back[0], layers.front[1], tol=tol, zone="m6", xy=E_from_C)
+    guides = [hardware.shaft("guide", GUIDE_D, layers.arm[0] + 1.0, layers.cam[1], tol=tol, zone="m6", xy=(x, 0.0))
+              for x in GUIDE_X]
+    out["guide_pins"] = hardware.merged("guide_pins", guides)
+    return out
+
+
+def train_hardware(pl: Plan, layers, a1: float, tol: float) -> list[Part]:
+    """The sun shaft, the carrier's bearing, and each idler's shaft and bearing (their own frames)."""
+    s = pl.ring.s
+    z_b = _gear_bearing_z(pl, layers)
+    out = [hardware.shaft("sun_shaft", pl.d, layers.car[0] - s - FRAME_GRIP, layers.gear[1], tol=tol),
+           hardware.bearing("carrier_bearing", pl.carrier_bearing, layers.car[0], tol=tol)]
+    for k in (1, 2):
+        out += [hardware.shaft(f"idler_shaft_{k}", pl.d, layers.car[0] - s, layers.gear[1], tol=tol),
+                hardware.bearing(f"idler_bearing_{k}", pl.gear_bearing, z_b, tol=tol)]
+    return out
+
+
+def _gear_bearing_z(pl: Plan, layers) -> float:
+    return (layers.gear[0] + layers.gear[1] - pl.gear_bearing.B) / 2.0
+
+
+def arm_hardware(pl: Plan, layers, tol: float) -> dict[str, Part]:
+    """One arm's cam shaft, planet bearing, screws and spacers (their own frames, at B)."""
+    pts = screw_points(pl)
+    return {"cam_shaft": hardware.shaft("cam_shaft", pl.d, layers.car[0] - pl.ring.s, layers.cam[1], tol=tol),
+            "planet_bearing": hardware.bearing("planet_bearing", pl.gear_bearing, _gear_bearing_z(pl, layers), tol=tol),
+            "arm_screws": hardware.screws("arm_screws", pl.screw, pl.screw_len, pts, layers.arm[1], tol=tol),
+            "spacers": hardware.spacers("spacers", 2.0 * pl.screw.d, pl.screw.hole_medium, pts, layers.gear[1],
+                                        layers.arm[0] - layers.gear[1], tol=tol)}
+
+
+def _fit(name: str, parts: tuple[str, str], kind: str, element: str, bore: str, shaft: str, d: float,
+         why: str, seats: tuple[Seat, ...] = ()) -> Joint:
+    return Joint(name, parts, kind, element, (bore, shaft), d, d, fits.fit_clearance(bore, shaft, d), why, seats)
+
+
+def _bearing_joint(name: str, parts: tuple[str, str], b: tables.Bearing, why: str, seats: tuple[Seat, ...]) -> Joint:
+    return Joint(name, parts, "revolute", hardware.bearing_designation(b), (SEAT, SHAFT), b.D, b.d,
+                 fits.bearing_clearance("shaft", SHAFT, b.d), why, seats,
+                 housing_clearance_um=fits.bearing_clearance("housing", SEAT, b.D))
+
+
+def train_joints(pl: Plan, a1: float, Rd: float) -> list[Joint]:
+    """The sun shaft's, the carrier's and the idlers' joints."""
+    r, cb, gb = pl.d / 2.0, pl.carrier_bearing, pl.gear_bearing
+    out = [Joint("sun shaft in the frame", ("sun_shaft", FRAME), "fixed",
+                 f"clamped over {FRAME_GRIP:g} mm in the machine frame's bracket (the machine's, not built here)",
+                 why="the sun gear does not turn"),
+           _fit("sun gear on the sun shaft", ("sun_gear", "sun_shaft"), "fixed", "press fit", PRESS, SHAFT, pl.d,
+                "pressed: the sun carries no torque but the carrier's bearing friction",
+                (Seat("sun_shaft", (0.0, 0.0), r, "sun_gear", 0.0),)),
+           _bearing_joint("carrier on the sun shaft", ("carrier_plate", "sun_shaft"), cb, pl.why["carrier_bearing"],
+                          (Seat("carrier_bearing", (0.0, 0.0), cb.D / 2.0, "carrier_plate", 0.0),
+                           Seat("sun_shaft", (0.0, 0.0), r, "carrier_plate", (cb.D - pl.d) / 2.0))),
+           Joint("carrier bearing on the sun shaft", ("carrier_bearing", "carrier_plate"), "fixed",
+                 hardware.bearing_designation(cb), (SEAT, "ISO 492"), cb.D, cb.D,
+                 fits.bearing_clearance("housing", SEAT, cb.D), "its outer ring pressed into the carrier's seat")]
+    for k, x in ((1, a1), (2, -a1)):
+        out += [_fit(f"idler shaft {k} in the carrier", (f"idler_shaft_{k}", "carrier_plate"), "fixed", "press fit",
+                     PRESS, SHAFT, pl.d, f"pressed, with a {pl.ring.designation} ring under the carrier",
+                     (Seat(f"idler_shaft_{k}", (0.0, 0.0), r, "carrier_plate", 0.0),)),
+                _bearing_joint(f"idler {k} on its shaft", (f"idler_{k}", f"idler_shaft_{k}"), gb, pl.why["gear_bearing"],
+                               (Seat(f"idler_bearing_{k}", (0.0, 0.0), gb.D / 2.0, f"idler_{k}", 0.0),
+                                Seat(f"idler_shaft_{k}", (0.0, 0.0), r, f"idler_{k}", (gb.D - pl.d) / 2.0))),
+                Joint(f"idler bearing {k} in its idler", (f"idler_bearing_{k}", f"idler_{k}"), "fixed",
+                      hardware.bearing_designation(gb), (SEAT, "ISO 492"), gb.D, gb.D,
+                      fits.bearing_clearance("housing", SEAT, gb.D), "its outer ring pressed into the idler's seat")]
+        del x
+    return out
+
+
+def arm_joints(pl: Plan, k: int, C: tuple[float, float], D: tuple[float, float], E_from_C: tuple[float, float],
+               roller_r: float) -> list[Joint]:
+    """Arm k's joints: its cam shaft, planet, arm plate, cam, levers, push rod and guide."""
+    a = f"arm{k}/"
+    r, gb, pin_r = pl.d / 2.0, pl.gear_bearing, pl.pin_d / 2.0
+    c_min = fits.fit_clearance(*pl.running.split("/"), pl.pin_d)[0] / 1000.0
+    pin = f"pin ISO 2338 {pl.pin_d:g} m6, pressed into"
+    run_bore = pl.running.split("/")[0]
+    out = [_fit(f"arm {k} cam shaft in the carrier", (a + "cam_shaft", "carrier_plate"), "fixed", "press fit", PRESS,
+                SHAFT, pl.d, f"pressed, with a {pl.ring.designation} ring under the carrier",
+                (Seat(a + "cam_shaft", (0.0, 0.0), r, "carrier_plate", 0.0),)),
+           _bearing_joint(f"arm {k} planet on the cam shaft", (a + "planet_gear", a + "cam_shaft"), gb,
+                          pl.why["gear_bearing"],
+                          (Seat(a + "planet_bearing", (0.0, 0.0), gb.D / 2.0, a + "planet_gear", 0.0),
+                           Seat(a + "cam_shaft", (0.0, 0.0), r, a + "planet_gear", (gb.D - pl.d) / 2.0))),
+           Joint(f"arm {k} planet bearing in its gear", (a + "planet_bearing", a + "planet_gear"), "fixed",
+                 hardware.bearing_designation(gb), (SEAT, "ISO 492"), gb.D, gb.D,
+                 fits.bearing_clearance("housing", SEAT, gb.D), "its outer ring pressed into the planet's seat"),
+           Joint(f"arm {k} arm plate on its planet", (a + "arm_plate", a + "planet_gear"), "fixed",
+                 f"{len(SCREW_ANGLES)} x ISO 4762 {pl.screw.thread}x{pl.screw_len:g} into tapped holes "
+                 f"(tap drill {pl.screw.tap_drill:g}), over spacers", None, pl.screw.hole_medium, pl.screw.d,
+                 ((pl.screw.hole_medium - pl.screw.d) * 1000.0, (pl.screw.hole_medium - pl.screw.d) * 1000.0),
+                 pl.why["screw"],
+                 tuple(Seat(a + "arm_screws", pt, pl.screw.d / 2.0, a + "arm_plate",
+                            (pl.screw.hole_medium - pl.screw.d) / 2.0) for pt in screw_points(pl))
+                 + (Seat(a + "cam_shaft", (0.0, 0.0), r, a + "arm_plate", 0.5),)),
+           Joint(f"arm {k} screws", (a + "arm_screws", a + "arm_plate"), "fixed",
+                 f"ISO 4762 {pl.screw.thread}x{pl.screw_len:g}", why="they hold the arm plate"),
+           Joint(f"arm {k} spacers", (a + "spacers", a + "arm_plate"), "fixed", "spacer sleeves on the screws",
+                 why="they carry the arm plate a layer gap above the planet"),
+           _fit(f"arm {k} cam on the cam shaft", (a + "cam", a + "cam_shaft"), "fixed", "press fit", PRESS, SHAFT, pl.d,
+                "pressed: the cam turns with the carrier", (Seat(a + "cam_shaft", (0.0, 0.0), r, a + "cam", 0.0),))]
+    press = fits.fit_clearance("H7", pl.pin_zone, pl.pin_d)
+    for name, part, pt in (("C", "back_duckbill_plate", C), ("D", "front_duckbill_plate", D)):
+        pin_part = f"{a}pin_{name}"
+        out += [Joint(f"arm {k} pin {name} in the arm plate", (pin_part, a + "arm_plate"), "fixed", f"{pin} the arm plate",
+                      ("H7", pl.pin_zone), pl.pin_d, pl.pin_d, press, "a dowel's press fit",
+                      (Seat(pin_part, pt, pin_r, a + "arm_plate", 0.0),)),
+                Joint(f"arm {k} pivot {name}", (a + part, pin_part), "revolute", f"its bore on pin {name}",
+                      (run_bore, pl.pin_zone), pl.pin_d, pl.pin_d, fits.fit_clearance(run_bore, pl.pin_zone, pl.pin_d),
+                      pl.why["running"], (Seat(pin_part, pt, pin_r, a + part, c_min / 2.0),))]
+    out += [Joint(f"arm {k} pin E in the back lever", (a + "pin_E", a + "back_duckbill_plate"), "fixed",
+                  f"{pin} the back lever", ("H7", pl.pin_zone), pl.pin_d, pl.pin_d, press, "a dowel's press fit",
+                  (Seat(a + "pin_E", E_from_C, pin_r, a + "back_duckbill_plate", 0.0),)),
+            Joint(f"arm {k} pin E in the front plate's slot", (a + "front_duckbill_plate", a + "pin_E"),
+                  "slider", "the front plate's slot on pin E", (run_bore, pl.pin_zone), pl.pin_d,
+                  pl.pin_d, fits.fit_clearance(run_bore, pl.pin_zone, pl.pin_d), pl.why["running"],
+                  (Seat(a + "pin_E", E_from_C, pin_r, a + "front_duckbill_plate", c_min / 2.0),)),
+            Joint(f"arm {k} guide pins in the arm plate", (a + "guide_pins", a + "arm_plate"), "fixed",
+                  f"2 x pin ISO 2338 {GUIDE_D:g} m6, pressed into the arm plate", ("H7", "m6"), GUIDE_D, GUIDE_D,
+                  fits.fit_clearance("H7", "m6", GUIDE_D), "a dowel's press fit",
+                  tuple(Seat(a + "guide_pins", (x, 0.0), GUIDE_D / 2.0, a + "arm_plate", 0.0) for x in GUIDE_X)),
+            Joint(f"arm {k} push rod guide", (a + "push_rod", a + "guide_pins"), "slider",
+                  "the rod's slot on the 2 guide pins",
+                  (run_bore, "m6"), GUIDE_D, GUIDE_D, fits.fit_clearance(run_bore, "m6", GUIDE_D), pl.why["running"],
+                  tuple(Seat(a + "guide_pins", (x, 0.0), GUIDE_D / 2.0, a + "push_rod", c_min / 2.0) for x in GUIDE_X)),
+            Joint(f"arm {k} roller on its cam", (a + "push_rod", a + "cam"), "slider",
+                  f"the rod's round end ({2 * roller_r:g} mm, the cam's roller radius) on the cam, held by the spring",
+                  why="the cam is cut for this roller radius",
+                  seats=(Seat(a + "push_rod", (0.0, 0.0), roller_r, a + "cam", -CONTACT_TOL, CONTACT_TOL),))]
+    return out
+
+
+CONTACT_TOL = 0.02
+"""How far the rod's round end may lie off the cam's profile (the profile's sampling), mm."""
+
+
+def shaft_stacks(pl: Plan, layers) -> list[Stack]:
+    """Each shaft's axial stack, from its lower end up (the shafts are cut to these lengths)."""
+    s, cb, gb = pl.ring.s, pl.carrier_bearing, pl.gear_bearing
+    car0, car1 = layers.car
+    g0, g1 = layers.gear
+    zb = _gear_bearing_z(pl, layers)
+    ring = pl.ring.designation
+    gear_part = [(f"{ring} ring", zb - s, zb), (hardware.bearing_designation(gb), zb, zb + gb.B),
+                 (f"{ring} ring", zb + gb.B, zb + gb.B + s)]
+    out = [stack_of("sun_shaft", [("the frame's bracket", car0 - s - FRAME_GRIP, car0 - s), (f"{ring} ring", car0 - s, car0),
+                                  (hardware.bearing_designation(cb), car0, car0 + cb.B),
+                                  (f"{ring} ring", car0 + cb.B, car0 + cb.B + s), ("sun gear (pressed)", g0, g1)])]
+    for k in (1, 2):
+        out.append(stack_of(f"idler_shaft_{k}", [(f"{ring} ring", car0 - s, car0), ("carrier (pressed)", car0, car1),
+                                                 *gear_part, ("idler's top face", g1, g1)]))
+        out.append(stack_of(f"arm{k}/cam_shaft", [(f"{ring} ring", car0 - s, car0), ("carrier (pressed)", car0, car1),
+                                                  *gear_part, ("arm plate (clear of it)", *layers.arm),
+                                                  ("cam (pressed)", *layers.cam)]))
+    return out
+
+
+def joints(pl: Plan, g, a1: float, spring: bool, roller_r: float) -> tuple[Joint, ...]:
+    """Every joint of the planter: the train's, then each arm's, then what hangs on the arms."""
+    from geomgen.kinematics.planter import pin_E
+    E0 = pin_E(g, np.zeros(1))[0]
+    e_from_c = (float(E0[0] - g.C[0]), float(E0[1] - g.C[1]))
+    out = train_joints(pl, a1, g.Rd if hasattr(g, "Rd") else 0.0)
+    for k in (1, 2):
+        a = f"arm{k}/"
+        out += arm_joints(pl, k, g.C, g.D, e_from_c, roller_r)
+        for shell, plate in (("back_duckbill", "back_duckbill_plate"), ("front_duckbill", "front_duckbill_plate")):
+            out.append(Joint(f"arm {k} {shell.replace('_', ' ')} shell on its plate", (a + shell, a + plate), "fixed",
+                             "2 x ISO 4762 M4 through the lug's holes (ISO 273 medium)",
+                             why="the lug's holes; the screws and their spacers are not modelled"))
+        out.append(Joint(f"arm {k} funnel on the arm", (a + "funnel", a + "arm_plate"), "fixed",
+                         "bracket riveted to its seam tab (not modelled)", why="the funnel is fixed to the arm"))
+        if spring:
+            out += [Joint(f"arm {k} spring pin in the arm plate", (a + "spring_pin_arm", a + "arm_plate"), "fixed",
+                          "pin D4 m6, pressed in", ("H7", "m6"), 4.0, 4.0, fits.fit_clearance("H7", "m6", 4.0),
+                          "a dowel's press fit"),
+                    Joint(f"arm {k} spring pin in the back lever", (a + "spring_pin_lever", a + "back_duckbill_plate"),
+                          "fixed", "pin D4 m6, pressed in", ("H7", "m6"), 4.0, 4.0, fits.fit_clearance("H7", "m6", 4.0),
+                          "a dowel's press fit"),
+                    Joint(f"arm {k} spring on its pins", (a + "spring", a + "spring_pin_arm"), "revolute",
+                          "its hooks on the anchor pins", why="the spring stretches between them")]
+    return tuple(out)
