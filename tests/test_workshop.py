@@ -261,7 +261,12 @@ def test_freecad_reads_the_step_with_one_solid_per_made_part(outputs, name, tmp_
     mf = _report(out)["manufacturing"]
     made = [r["part"] for r in mf["parts"] if r["process"] in ("laser", "print", "stock")]
     solids = mf["step_solids"]
-    assert [s["name"] for s in solids] == made
+    # every made part, and the bought elements as envelopes named by their designation
+    assert [p for p in dict.fromkeys(s["part"] for s in solids) if p in made] == made
+    bought = {r["part"]: r["catalogue"] for r in mf["parts"] if r["process"] == "bought"}
+    for s in solids:
+        if s["part"] in bought:
+            assert s["name"].endswith(f"[{bought[s['part']]}]")
     script = tmp_path / "read.py"
     script.write_text(FREECAD_SCRIPT)
     result = tmp_path / "r.json"
@@ -278,8 +283,9 @@ def test_freecad_reads_the_step_with_one_solid_per_made_part(outputs, name, tmp_
     for s, vol in zip(solids, got["solids"]):
         assert vol == pytest.approx(s["volume_mm3"], rel=5e-3), s["name"]
     volume = {p["name"]: p["volume_mm3"] for p in _report(out)["parts"]}
-    for part, vol in zip(made, got["solids"]):
-        assert vol == pytest.approx(volume[part], rel=5e-3), part
+    pieces = {p: sum(1 for s in solids if s["part"] == p) for p in volume}
+    for s, vol in zip(solids, got["solids"]):
+        assert vol * pieces[s["part"]] == pytest.approx(volume[s["part"]], rel=5e-3), s["name"]
 
 
 def test_step_is_ap214_with_true_circles_and_named_solids(outputs):

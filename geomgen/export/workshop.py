@@ -14,7 +14,7 @@ from geomgen.export.stl import check_mesh
 from geomgen.manufacturing.bom import COLUMNS
 from geomgen.manufacturing.plan import Workshop
 from geomgen.mechanisms.assembly import Assembly
-from geomgen.parts.shape import Shape
+from geomgen.parts.shape import Shape, pieces
 
 
 def write_print_stls(workshop: Workshop, folder: Path) -> dict[str, list[str]]:
@@ -53,21 +53,39 @@ def write_bom_csv(rows: list[dict], path: Path) -> None:
     write_text(path, buf.getvalue())
 
 
+STEP_PROCESSES = ("laser", "print", "stock", "bought")
+"""The routes whose parts the STEP holds: what is made, and the bought elements as envelopes."""
+
+
 def step_solids(assembly: Assembly, workshop: Workshop) -> list[tuple[str, Shape]]:
-    """(name, exact shape) of each made part (laser, print, stock), in the assembly's order;
-    steel pins pressed into a plate are part of its solid."""
+    """(name, exact shape) of each solid of a made or bought part (laser, print, stock, bought
+    with a shape), in the assembly's order; a part of several pieces (a set of screws) gives one
+    solid per piece, named ``part#k``; a bought one carries its designation in brackets."""
     out: list[tuple[str, Shape]] = []
     for r in workshop.routes:
-        if r.process in ("laser", "print", "stock"):
-            shape = assembly.part(r.part).shape
-            assert shape is not None
-            out.append((r.part, shape))
+        shape = assembly.part(r.part).shape
+        if r.process not in STEP_PROCESSES or shape is None:
+            continue
+        parts = pieces(shape)
+        tag = f" [{r.catalogue}]" if r.catalogue else ""
+        for k, piece in enumerate(parts, start=1):
+            out.append((f"{r.part}#{k}{tag}" if len(parts) > 1 else f"{r.part}{tag}", piece))
     return out
+
+
+def solid_part(name: str) -> str:
+    """The part a STEP solid's name belongs to: ``arm1/arm_screws#2 [ISO 4762 M4x12]`` -> ``arm1/arm_screws``."""
+    return name.split(" [", 1)[0].split("#", 1)[0]
 
 
 def write_assembly_step(assembly: Assembly, solids: list[tuple[str, Shape]], path: Path) -> list[dict]:
     """Write ``assembly.step``; returns ``{name, volume_mm3}`` of each solid (of the part's mesh, mm^3)."""
     from geomgen.export.step import write_step     # OpenCascade takes ~1 s to import: only when needed
     placements = assembly.placements
-    write_step([(name, shape, placements[name]) for name, shape in solids], path)
-    return [{"name": name, "volume_mm3": assembly.part(name).volume} for name, _ in solids]
+    write_step([(name, shape, placements[solid_part(name)]) for name, shape in solids], path)
+    count: dict[str, int] = {}
+    for name, _ in solids:
+        count[solid_part(name)] = count.get(solid_part(name), 0) + 1
+    # identical pieces share the part's volume
+    return [{"name": name, "part": solid_part(name),
+             "volume_mm3": assembly.part(solid_part(name)).volume / count[solid_part(name)]} for name, _ in solids]

@@ -43,8 +43,8 @@ class SeatVerdict:
         s = self.seat
         if s.max_gap is not None:
             return (f"joint {self.joint}: the {2 * s.radius:g} mm round of {s.part} lies {self.min_gap_mm:.3f} to "
-                    f"{self.max_gap_mm:.3f} mm off {s.in_part}'s profile, worst at {self.phase_deg:g} deg (it must stay "
-                    f"within {s.max_gap:g} mm)")
+                    f"{self.max_gap_mm:.3f} mm off {s.in_part}'s profile, worst at {self.phase_deg:g} deg "
+                    f"(it must stay within {s.max_gap:g} mm)")
         return (f"joint {self.joint}: the {2 * s.radius:g} mm pin of {s.part} comes to {self.min_gap_mm:.3f} mm "
                 f"of {s.in_part}'s material at {self.phase_deg:g} deg (it needs {s.min_gap:.3f} mm)")
 

@@ -46,16 +46,17 @@ def joints_md(joints: list[dict], shafts: list[dict], checks: list[dict]) -> lis
     for j in joints:
         fit = j["fit"]["pair"] if j["fit"] else ""
         size = "" if j["bore_mm"] is None else f"{j['bore_mm']:g} / {j['shaft_mm']:g}"
-        c = "" if j["clearance_um"] is None else f"{j['clearance_um'][0]:g} to {j['clearance_um'][1]:g}"
+        cl = "" if j["clearance_um"] is None else f"{j['clearance_um'][0]:g} to {j['clearance_um'][1]:g}"
         if "housing_clearance_um" in j:
             h = j["housing_clearance_um"]
-            c += f" (shaft); {h[0]:g} to {h[1]:g} (housing)"
-        out.append(f"| {j['joint']} | {' / '.join(j['parts'])} | {j['kind']} | {j['element']} | {fit} | {size} | {c} |")
+            cl += f" (shaft); {h[0]:g} to {h[1]:g} (housing)"
+        parts = " / ".join(j["parts"])
+        out.append(f"| {j['joint']} | {parts} | {j['kind']} | {j['element']} | {fit} | {size} | {cl} |")
     if shafts:
         out += ["", "### Shafts", "", "| shaft | cut length (mm) | stack, from its lower end |", "|---|---|---|"]
-        for s in shafts:
-            items = "; ".join(f"{it['what']} {it['length_mm']:g}" for it in s["items"])
-            out.append(f"| {s['shaft']} | {s['length_mm']:g} | {items} |")
+        for sh in shafts:
+            items = "; ".join(f"{it['what']} {it['length_mm']:g}" for it in sh["items"])
+            out.append(f"| {sh['shaft']} | {sh['length_mm']:g} | {items} |")
     if checks:
         bad = [c for c in checks if not c["holds"]]
         out += ["", f"### Joint checks: {len(checks) - len(bad)} of {len(checks)} seats hold over the cycle", "",

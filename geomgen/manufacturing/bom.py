@@ -78,6 +78,11 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
             material = r.material if r.process == "stock" else stock_material
             add(("stock", cut.item, round(cut.length_mm, 2), cut.drilling), cut.item, "stock", material, size,
                 r.part, [])
+    for st in assembly.stacks:                 # the retaining rings on the shafts
+        for it in st.items:
+            if it.what.startswith("DIN 47"):
+                ring = it.what.removesuffix(" ring")
+                add(("bought", ring), ring, "bought", "", "", st.shaft, [])
     if dowels:
         length = 2.0 * ALIGN_PIN_DEPTH
         add(("stock", "dowel"), f"steel dowel D{ALIGN_PIN_D:g}", "stock", "steel",

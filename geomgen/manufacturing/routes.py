@@ -40,6 +40,11 @@ DEFAULT_MATERIALS = {
     "baffle": "PETG",
     "pad": "TPU 95A",
     "envelope": "bought",
+    "shaft": "steel C45, ground",
+    "spacer": "steel S235",
+    "bearing": "bought",
+    "bush": "bought",
+    "screw": "bought",
 }
 """Material of each part family unless the template's ``[manufacturing.materials]`` says otherwise."""
 OUTLINE_TOL = 0.25

@@ -24,6 +24,7 @@ import shapely
 from geomgen.kinematics.cam import law
 from geomgen.kinematics.fourbar import FourBar, closure_residual, grashof, published_residuals, \
     solve_pose, transmission_angle, working_range
+from geomgen.mechanisms.linkage_joints import pickup_joints
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -345,7 +346,7 @@ def build(p: PickupParams) -> Assembly:
                "designed_contacts_not_swept": ["pads and plates on the gripped block (the grip)",
                                                "pins at A, B, C, D"]}
     return Assembly("pickup", tuple(parts), motion, tuple(_pairs(p, fixed_parts)), derived, metrics, refs, (),
-                    360.0)
+                    360.0, joints=pickup_joints(PIN_D, p.effector.fit_clearance, BOLT_D))
 
 
 def pickup_metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:

@@ -496,7 +496,8 @@ def build(p: PlanterParams) -> Assembly:
     return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
                     _derived(p, g, specs, a1, a2, cam), metrics, references,
                     tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures),
-                    pj.joints(plan, g, a1, spring is not None, p.cam.roller_radius), tuple(pj.shaft_stacks(plan, layers)))
+                    pj.joints(plan, g, a1, spring is not None, p.cam.roller_radius),
+                    tuple(pj.shaft_stacks(plan, layers)))
 
 
 def _add_catch(metrics: dict, rows: list[dict]) -> None:

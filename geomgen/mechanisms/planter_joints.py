@@ -20,7 +20,7 @@ import shapely
 
 from geomgen.joints import fits, hardware, tables
 from geomgen.joints.model import FRAME, Joint, Seat
-from geomgen.joints.select import pick_bearing, standard_length
+from geomgen.joints.select import pick_bearing
 from geomgen.joints.stack import Stack, stack_of
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
@@ -74,8 +74,8 @@ def plan(p: PlanterParams, *, carrier_t: float, gear_b: float, root_r: float, ca
     screw = tables.screw(hw.screw)
     bolt_r = math.ceil((cam_r + screw.dk / 2.0 + BOLT_ROOM) * 2.0) / 2.0
     if bolt_r + screw.tap_drill / 2.0 + BOLT_ROOM > root_r:
-        raise GeometryError(f"the arm plate's {screw.thread} screws need a bolt circle of radius {bolt_r:g} mm to clear "
-                            f"the cam, past the planet's root circle ({root_r:g} mm)", key="hardware.screw",
+        raise GeometryError(f"the arm plate's {screw.thread} screws need a bolt circle of radius {bolt_r:g} mm to "
+                            f"clear the cam, past the planet's root circle ({root_r:g} mm)", key="hardware.screw",
                             allowed="a smaller thread")
     try:
         cb, cwhy = pick_bearing(d, width_max=carrier_t - ring.s, outer_max=4.0 * d, load_class=hw.load_class,
@@ -122,7 +122,8 @@ def gear_circles(pl: Plan, key: str) -> list[Circle]:
 
 def arm_plate_circles(pl: Plan) -> list[Circle]:
     """The arm plate's clearance round the cam shaft and its screws' clearance holes (ISO 273 medium)."""
-    return [Circle(0.0, 0.0, pl.d / 2.0 + 1.0), *(Circle(x, y, pl.screw.hole_medium / 2.0) for x, y in screw_points(pl))]
+    holes = [Circle(x, y, pl.screw.hole_medium / 2.0) for x, y in screw_points(pl)]
+    return [Circle(0.0, 0.0, pl.d / 2.0 + 1.0), *holes]
 
 
 def guide_slot(pl: Plan, s_closed: float, stroke: float) -> shapely.Geometry:
@@ -204,7 +205,8 @@ def train_joints(pl: Plan, a1: float, Rd: float) -> list[Joint]:
         out += [_fit(f"idler shaft {k} in the carrier", (f"idler_shaft_{k}", "carrier_plate"), "fixed", "press fit",
                      PRESS, SHAFT, pl.d, f"pressed, with a {pl.ring.designation} ring under the carrier",
                      (Seat(f"idler_shaft_{k}", (0.0, 0.0), r, "carrier_plate", 0.0),)),
-                _bearing_joint(f"idler {k} on its shaft", (f"idler_{k}", f"idler_shaft_{k}"), gb, pl.why["gear_bearing"],
+                _bearing_joint(f"idler {k} on its shaft", (f"idler_{k}", f"idler_shaft_{k}"), gb,
+                               pl.why["gear_bearing"],
                                (Seat(f"idler_bearing_{k}", (0.0, 0.0), gb.D / 2.0, f"idler_{k}", 0.0),
                                 Seat(f"idler_shaft_{k}", (0.0, 0.0), r, f"idler_{k}", (gb.D - pl.d) / 2.0))),
                 Joint(f"idler bearing {k} in its idler", (f"idler_bearing_{k}", f"idler_{k}"), "fixed",
@@ -219,9 +221,9 @@ def arm_joints(pl: Plan, k: int, C: tuple[float, float], D: tuple[float, float],
     """Arm k's joints: its cam shaft, planet, arm plate, cam, levers, push rod and guide."""
     a = f"arm{k}/"
     r, gb, pin_r = pl.d / 2.0, pl.gear_bearing, pl.pin_d / 2.0
-    c_min = fits.fit_clearance(*pl.running.split("/"), pl.pin_d)[0] / 1000.0
+    run_bore, run_shaft = pl.running.split("/")
+    c_min = fits.fit_clearance(run_bore, run_shaft, pl.pin_d)[0] / 1000.0
     pin = f"pin ISO 2338 {pl.pin_d:g} m6, pressed into"
-    run_bore = pl.running.split("/")[0]
     out = [_fit(f"arm {k} cam shaft in the carrier", (a + "cam_shaft", "carrier_plate"), "fixed", "press fit", PRESS,
                 SHAFT, pl.d, f"pressed, with a {pl.ring.designation} ring under the carrier",
                 (Seat(a + "cam_shaft", (0.0, 0.0), r, "carrier_plate", 0.0),)),
@@ -249,7 +251,8 @@ def arm_joints(pl: Plan, k: int, C: tuple[float, float], D: tuple[float, float],
     press = fits.fit_clearance("H7", pl.pin_zone, pl.pin_d)
     for name, part, pt in (("C", "back_duckbill_plate", C), ("D", "front_duckbill_plate", D)):
         pin_part = f"{a}pin_{name}"
-        out += [Joint(f"arm {k} pin {name} in the arm plate", (pin_part, a + "arm_plate"), "fixed", f"{pin} the arm plate",
+        out += [Joint(f"arm {k} pin {name} in the arm plate", (pin_part, a + "arm_plate"), "fixed",
+                      f"{pin} the arm plate",
                       ("H7", pl.pin_zone), pl.pin_d, pl.pin_d, press, "a dowel's press fit",
                       (Seat(pin_part, pt, pin_r, a + "arm_plate", 0.0),)),
                 Joint(f"arm {k} pivot {name}", (a + part, pin_part), "revolute", f"its bore on pin {name}",
@@ -290,7 +293,8 @@ def shaft_stacks(pl: Plan, layers) -> list[Stack]:
     ring = pl.ring.designation
     gear_part = [(f"{ring} ring", zb - s, zb), (hardware.bearing_designation(gb), zb, zb + gb.B),
                  (f"{ring} ring", zb + gb.B, zb + gb.B + s)]
-    out = [stack_of("sun_shaft", [("the frame's bracket", car0 - s - FRAME_GRIP, car0 - s), (f"{ring} ring", car0 - s, car0),
+    out = [stack_of("sun_shaft", [("the frame's bracket", car0 - s - FRAME_GRIP, car0 - s),
+                                  (f"{ring} ring", car0 - s, car0),
                                   (hardware.bearing_designation(cb), car0, car0 + cb.B),
                                   (f"{ring} ring", car0 + cb.B, car0 + cb.B + s), ("sun gear (pressed)", g0, g1)])]
     for k in (1, 2):

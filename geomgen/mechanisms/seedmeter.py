@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from geomgen.kinematics import seedmeter as kin
+from geomgen.mechanisms.linkage_joints import seedmeter_joints
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -414,7 +415,8 @@ def build(p: SeedMeterParams) -> Assembly:
     refs["K"] = {"published": 1.2, "source": "seed 002, section 3.3"}
     refs["hopper.overall_width_mm"] = {"published": 130.0, "source": "seed 002, section 3.3 (Dc)"}
     return Assembly("seedmeter", tuple(parts), partial(seedmeter_motion, lay), _pairs(gt.N, 360.0 / gt.Z1),
-                    derived, metrics, refs, tuple(warnings), 360.0, SeedMeterData(section, tuple(psi0), ratio))
+                    derived, metrics, refs, tuple(warnings), 360.0, SeedMeterData(section, tuple(psi0), ratio),
+                    joints=seedmeter_joints(p, gt.N))
 
 
 def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:

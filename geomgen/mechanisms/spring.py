@@ -240,8 +240,8 @@ def _anchor_pin(name: str, x: float, y: float, z0: float, z1: float, tol: float)
 
 def with_spring(p: PlanterParams, bodies: dict[str, Part], spring: dict, layers) -> dict[str, Part]:
     """One arm's parts with the spring's anchor pins pressed into the arm plate and the back
-    lever (``spring_pin_arm``, ``spring_pin_lever``), and the spring (a bought part: its envelope at its closed length, in the back
-    lever's layer)."""
+    lever (``spring_pin_arm``, ``spring_pin_lever``), and the spring (a bought part: its envelope
+    at its closed length, in the back lever's layer)."""
     from geomgen.parts.solid import cylinder_z, part_from_manifold
     tol = p.output.tolerance
     fx, fy = spring["anchors_mm"]["arm_plate"]

@@ -158,3 +158,44 @@ def made_primitives(shape: Shape) -> Shape:
     if all(q.stock is None for q in shape.add):
         return shape
     return Shape(tuple(q for q in shape.add if q.stock is None), shape.cut)
+
+
+def _box(q: Primitive) -> tuple[np.ndarray, np.ndarray]:
+    """A primitive's axis-aligned bounds (lo, hi), mm (a placed prism: its frame's translation
+    ignored only when it has none)."""
+    if isinstance(q, Rod):
+        r = max(q.radius, q.radius_end or 0.0)
+        pts = np.array([q.start, q.end], dtype=float)
+        return pts.min(axis=0) - r, pts.max(axis=0) + r
+    if isinstance(q, Box):
+        return np.asarray(q.lo, dtype=float), np.asarray(q.hi, dtype=float)
+    from geomgen.profiles.contour import discretize
+    xy = discretize(q.profile.outer, 0.1)
+    pts = np.column_stack([np.vstack([xy, xy]), np.r_[np.full(len(xy), q.z0), np.full(len(xy), q.z0 + q.height)]])
+    pts = (frame_matrix(q.frame) @ np.column_stack([pts, np.ones(len(pts))]).T).T[:, :3]
+    return pts.min(axis=0), pts.max(axis=0)
+
+
+def pieces(shape: Shape) -> list[Shape]:
+    """The shape's primitives grouped into pieces whose bounds touch (a set of screws: one
+    piece per screw, its head and shank together), in the order of their first primitive;
+    a shape with cuts is one piece."""
+    if shape.cut or len(shape.add) == 1:
+        return [shape]
+    boxes = [_box(q) for q in shape.add]
+    group = list(range(len(boxes)))
+
+    def root(i: int) -> int:
+        while group[i] != i:
+            group[i] = group[group[i]]
+            i = group[i]
+        return i
+
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            if np.all(boxes[i][0] <= boxes[j][1] + 1e-9) and np.all(boxes[j][0] <= boxes[i][1] + 1e-9):
+                group[root(j)] = root(i)
+    out: dict[int, list[Primitive]] = {}
+    for i, q in enumerate(shape.add):
+        out.setdefault(root(i), []).append(q)
+    return [Shape(tuple(v)) for v in out.values()]

@@ -1,0 +1,78 @@
+"""The seed meter's and the pick-up's joint tables: which element joins each pair of parts,
+with its ISO 286 fit from the bores their templates give.
+
+Their shafts and pins are not yet built as parts (the planter's are, ``planter_joints``): the
+rows name what the workshop fits into the bores the plates already have.
+"""
+
+from __future__ import annotations
+
+from geomgen.joints import fits
+from geomgen.joints.model import FRAME, Joint
+
+SHAFT_ZONE = "h6"
+
+
+def _pin_joint(name: str, parts: tuple[str, str], d: float, play: float, element: str) -> Joint:
+    """A revolute joint on a ground pin of ``d`` mm in a bore ``play`` mm wider (the template's)."""
+    fit = fits.nearest_clearance_fit(play, d, shaft_zone=SHAFT_ZONE)
+    bore, shaft = fit.split("/")
+    return Joint(name, parts, "revolute", element, (bore, shaft), d, d, fits.fit_clearance(bore, shaft, d),
+                 f"the ISO fit whose clearance holds the template's {play:g} mm bore play")
+
+
+def _press(name: str, parts: tuple[str, str], d: float, element: str) -> Joint:
+    return Joint(name, parts, "fixed", element, ("P7", SHAFT_ZONE), d, d, fits.fit_clearance("P7", SHAFT_ZONE, d),
+                 "pressed on ground rod")
+
+
+def seedmeter_joints(p, n: int) -> tuple[Joint, ...]:
+    """The seed meter's joints: each side's housing on the frame, the sun fixed in it, the carrier
+    turning on the sun shaft, the planets on their shafts, the manifolds on their planets."""
+    gt, cr = p.gear_train, p.carrier
+    out: list[Joint] = [Joint("hopper on the frame", ("hopper", FRAME), "fixed", "4 x ISO 4762 M5 into the frame",
+                              why="the hopper is fixed")]
+    for side in ("left", "right"):
+        s = f"{side}/"
+        out += [Joint(f"{side} housing on the frame", (s + "housing", FRAME), "fixed", "4 x ISO 4762 M5 into the frame",
+                      why="the housing is fixed"),
+                Joint(f"{side} port plate in its housing", (s + "port_plate", s + "housing"), "fixed",
+                      "4 x ISO 4762 M4", why="the air chamber's plate is fixed"),
+                Joint(f"{side} hopper end plate", (s + "hopper_end_plate", "hopper"), "fixed", "4 x ISO 4762 M4",
+                      why="it closes the hopper's end"),
+                _press(f"{side} sun gear on the sun shaft", (s + "sun_gear", s + "housing"), gt.sun_bore,
+                       f"pressed onto the fixed sun shaft D{gt.sun_bore:g} {SHAFT_ZONE}"),
+                _pin_joint(f"{side} carrier on the sun shaft", (s + "carrier_plate", s + "sun_gear"), cr.sun_shaft_bore,
+                           cr.fit_clearance, f"its bore on the sun shaft D{cr.sun_shaft_bore:g} {SHAFT_ZONE}")]
+        for i in range(1, n + 1):
+            out += [_pin_joint(f"{side} planet {i} on the carrier", (f"{s}planet_gear_{i}", s + "carrier_plate"),
+                               cr.planet_shaft_bore, cr.fit_clearance,
+                               f"planet shaft D{cr.planet_shaft_bore:g} {SHAFT_ZONE} in the carrier's bore"),
+                    _press(f"manifold {i} on its {side} planet", (f"manifold_{i}", f"{s}planet_gear_{i}"),
+                           gt.planet_bore, f"its journal pressed into the planet's D{gt.planet_bore:g} bore")]
+    return tuple(out)
+
+
+def pickup_joints(pin_d: float, play: float, bolt_d: float) -> tuple[Joint, ...]:
+    """The pick-up's joints: the four-bar's pivots on pins, the cylinders screwed to the arm, the
+    clamp plates bolted to the finger's jaws and the pads bonded to them."""
+    pin = f"ground pin D{pin_d:g} {SHAFT_ZONE} with a DIN 471 {pin_d:g} ring each end"
+    out = [Joint("frame plate on the frame", ("frame_plate", FRAME), "fixed", "4 x ISO 4762 M6 into the frame",
+                 why="the linkage's ground"),
+           _pin_joint("crank on the frame plate", ("crank", "frame_plate"), pin_d, play, pin),
+           _pin_joint("follower on the frame plate", ("follower", "frame_plate"), pin_d, play, pin),
+           _pin_joint("arm on the crank", ("arm", "crank"), pin_d, play, pin),
+           _pin_joint("arm on the follower", ("arm", "follower"), pin_d, play, pin),
+           Joint("cylinder II on the arm", ("cylinder_II", "arm"), "fixed", "4 x ISO 4762 M4 (its mounting flange)",
+                 why="the catalogue cylinder's own holes"),
+           Joint("finger cylinder on cylinder II's rod", ("finger_cylinder", "cylinder_II"), "slider",
+                 "cylinder II's guided rod", why="it drops the finger"),
+           Joint("baffles on the frame", ("baffle_left", FRAME), "fixed", "2 x ISO 4762 M4", why="fixed"),
+           Joint("baffles on the frame (right)", ("baffle_right", FRAME), "fixed", "2 x ISO 4762 M4", why="fixed")]
+    for side in ("left", "right"):
+        out += [Joint(f"{side} clamp plate on its jaw", (f"clamp_plate_{side}", "finger_cylinder"), "slider",
+                      f"2 x ISO 4762 M{bolt_d:g} through its D{bolt_d + play:g} holes into the jaw",
+                      why="the jaw slides"),
+                Joint(f"{side} pad on its plate", (f"pad_{side}", f"clamp_plate_{side}"), "fixed", "bonded",
+                      why="a soft pad")]
+    return tuple(out)

@@ -1,0 +1,147 @@
+"""Every joint built and checked: ISO tables against values typed from the standards, the
+joint graph reaching every made part, shaft stacks, the planter's seats, and a broken slot
+found as a collision (exit 1)."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import shapely
+
+from conftest import TEMPLATES
+from geomgen.cli import main
+from geomgen.joints import fits, tables
+from geomgen.joints.check import check_joints
+from geomgen.joints.model import FRAME, reach
+from geomgen.manufacturing.routes import CONTEXT_KINDS
+from geomgen.mechanisms import planter
+from geomgen.params import load_params
+from geomgen.pipeline import build
+
+# typed from ISO 286-2:2010 Tables (um): (zone, size) -> (lower, upper)
+ISO286 = {("H7", 12): (0, 18), ("g6", 12): (-17, -6), ("h6", 12): (-11, 0), ("P7", 12): (-29, -11),
+          ("M7", 21): (-21, 0), ("m6", 8): (6, 15), ("H7", 8): (0, 15), ("C11", 8): (80, 170),
+          ("D10", 8): (40, 98), ("H7", 4): (0, 12), ("m6", 4): (4, 12), ("k6", 20): (2, 15)}
+# typed from ISO 15 (d x D x B, mm)
+ISO15 = {"61801": (12, 21, 5), "6001": (12, 28, 8), "6201": (12, 32, 10), "608": (8, 22, 7), "6004": (20, 42, 12)}
+# ISO 273 medium clearance holes and tap drills (mm)
+ISO273 = {"M3": (3.4, 2.5), "M4": (4.5, 3.3), "M5": (5.5, 4.2), "M6": (6.6, 5.0), "M8": (9.0, 6.8)}
+
+
+@pytest.fixture(scope="module")
+def planter_asm():
+    return build(load_params(TEMPLATES / "planter.toml"))
+
+
+def test_iso286_zones_and_fits_equal_the_standard():
+    for (zone, size), want in ISO286.items():
+        assert fits.deviations(zone, size) == want, zone
+    assert fits.fit_clearance("H7", "g6", 12) == (6, 35)
+    assert fits.fit_clearance("P7", "h6", 12) == (-29, 0)
+    assert fits.fit_clearance("C11", "m6", 8) == (65, 164)
+    assert fits.bearing_clearance("shaft", "h6", 12) == (-8, 11)        # ISO 492 bore 0/-8
+    assert fits.bearing_clearance("housing", "M7", 21) == (-21, 9)      # ISO 492 outer 0/-9
+    with pytest.raises(ValueError, match="outside"):
+        fits.deviations("H7", 80)
+
+
+def test_bearings_screws_and_rings_equal_their_standards():
+    got = {b.designation: (b.d, b.D, b.B) for b in tables.bearings()}
+    for name, dims in ISO15.items():
+        assert got[name] == dims
+    for thread, (medium, tap) in ISO273.items():
+        s = tables.screw(thread)
+        assert (s.hole_medium, s.tap_drill) == (medium, tap)
+    assert tables.ring("DIN 471", 12).designation == "DIN 471 12x1"
+    assert tables.ring("DIN 471", 12).g == 11.5
+
+
+@pytest.mark.parametrize("name", ["planter", "seedmeter", "pickup"])
+def test_joint_graph_reaches_every_made_part(name):
+    a = build(load_params(TEMPLATES / f"{name}.toml"))
+    made = {q.name for q in a.parts if q.kind not in CONTEXT_KINDS}
+    assert made - reach(a.joints) == set()
+    assert any(FRAME in j.parts for j in a.joints)
+    for j in a.joints:
+        assert j.kind in ("revolute", "fixed", "slider")
+        if j.fit is not None and j.fit[1] != "ISO 492" and j.clearance_um is not None and j.bore_mm:
+            if j.housing_clearance_um is None:
+                assert j.clearance_um == fits.fit_clearance(j.fit[0], j.fit[1], j.shaft_mm)
+
+
+def test_planter_moving_pairs_are_joined(planter_asm):
+    """Each pair the planter moves against each other on one arm is joined, directly or through
+    the pins and shafts it runs on."""
+    joined = {frozenset(j.parts) for j in planter_asm.joints}
+    for a, b in (("arm1/back_duckbill_plate", "arm1/pin_C"), ("arm1/front_duckbill_plate", "arm1/pin_E"),
+                 ("arm1/push_rod", "arm1/guide_pins"), ("arm1/planet_gear", "arm1/cam_shaft"),
+                 ("carrier_plate", "sun_shaft"), ("idler_1", "idler_shaft_1"), ("arm1/push_rod", "arm1/cam")):
+        assert frozenset((a, b)) in joined
+    kinds = {frozenset(j.parts): j.kind for j in planter_asm.joints}
+    assert kinds[frozenset(("arm1/front_duckbill_plate", "arm1/pin_E"))] == "slider"
+    assert kinds[frozenset(("carrier_plate", "sun_shaft"))] == "revolute"
+
+
+def test_shafts_are_cut_to_their_stacks(planter_asm):
+    for st in planter_asm.stacks:
+        part = planter_asm.part(st.shaft)
+        z = part.vertices[:, 2]
+        assert z.max() - z.min() == pytest.approx(st.length, abs=1e-9)
+        assert part.shape.add[0].stock.length_mm == pytest.approx(st.length)
+        assert st.items[0].z0 == pytest.approx(z.min()) and st.items[-1].z1 == pytest.approx(z.max())
+    sun = next(s for s in planter_asm.stacks if s.shaft == "sun_shaft")
+    assert [it.what for it in sun.items][1:3] == ["DIN 471 12x1 ring", "bearing 61801-2RS 12x21x5"]
+
+
+def test_planter_seats_hold_and_bearing_seats_are_cut(planter_asm):
+    verdicts = check_joints(planter_asm, planter_asm.joints)
+    assert verdicts and all(v.holds for v in verdicts), [v.message() for v in verdicts if not v.holds]
+    carrier = planter_asm.part("carrier_plate").profile
+    assert any(abs(c.r - 10.5) < 1e-9 and abs(c.cx) < 1e-9 for c in carrier.circles)     # 61801's D / 2
+    planet = planter_asm.part("arm1/planet_gear").profile
+    assert sorted(round(c.r, 3) for c in planet.circles) == [1.65, 1.65, 1.65, 10.5]       # M4 tap drill 3.3
+    arm = planter_asm.part("arm1/arm_plate").profile
+    assert sum(1 for c in arm.circles if abs(c.r - 2.25) < 1e-9) == 3                     # M4 medium 4.5
+
+
+def test_the_front_plate_slot_is_cut(planter_asm):
+    prof = planter_asm.part("arm1/front_duckbill_plate").profile
+    assert prof.holes, "the slot pin E runs in is not cut"
+    hole = shapely.Polygon(np.asarray(prof.holes[0].xy))
+    assert hole.area > np.pi * 4.05 ** 2 * 1.2                      # longer than a round bore
+
+
+def test_a_broken_slot_is_a_collision_and_exit_1(tmp_path, monkeypatch):
+    """With the slot left uncut (the old zero-width band), pin E sits in solid plate: exit 1."""
+    real = planter._front_plate
+
+    def no_slot(p, g, state0, E0):
+        part = real(p, g, state0, E0)
+        prof = replace(part.profile, holes=())
+        from geomgen.parts.solid import extrude_plate
+        return extrude_plate(part.name, prof, part.thickness, tol=p.output.tolerance, color=part.color,
+                             kind=part.kind)
+
+    monkeypatch.setattr(planter, "_front_plate", no_slot)
+    out = tmp_path / "o"
+    assert main(["check", str(TEMPLATES / "planter.toml"), "--out", str(out), "-q"]) == 1
+    report = json.loads((out / "report.json").read_text())
+    bad = [c for c in report["interference"]["joint_checks"] if not c["holds"]]
+    assert any(c["part"].endswith("pin_E") and c["in"].endswith("front_duckbill_plate") for c in bad)
+    assert any(p["collides"] and p["a"].endswith("pin_E") for p in report["interference"]["pairs"])
+
+
+def test_report_has_the_joint_table(planter_out):
+    report = json.loads((planter_out / "report.json").read_text())
+    rows = report["manufacturing"]["joints"]
+    assert {"joint", "parts", "kind", "element", "fit", "bore_mm", "shaft_mm", "clearance_um"} <= set(rows[0])
+    bearing = next(r for r in rows if r["element"].startswith("bearing 61801"))
+    assert bearing["fit"]["pair"] == "M7/h6" and bearing["clearance_um"] == [-8, 11]
+    assert report["manufacturing"]["shafts"][0]["length_mm"] == 40.0
+    assert "## Joints" in (planter_out / "report.md").read_text()
+    bom = (planter_out / "bom.csv").read_text()
+    assert "bearing 61801-2RS 12x21x5,bought,,,5" in bom and "ISO 4762 M4x12,bought,,,6" in bom
+    assert "DIN 471 12x1,bought,,,14" in bom
