@@ -231,11 +231,14 @@ def test_bom_counts_every_made_part(outputs, name):
     def route(bom_process: str) -> str:          # sheet metal is cut on the laser, then formed
         return "laser" if bom_process.startswith("sheet metal: laser, then bend/roll") else bom_process
 
+    count = {p["name"]: p.get("count", 1) for p in _report(out)["parts"]}
     for process in ("laser", "print", "bought"):
         parts = [r["part"] for r in mf["parts"] if r["process"] == process]
-        in_bom = [p for r in rows if route(r["process"]) == process for p in r["parts"].split()]
+        # the shafts' retaining rings are bought by the stack, not as parts
+        lines = [r for r in rows if route(r["process"]) == process and not r["item"].startswith("DIN 47")]
+        in_bom = [p for r in lines for p in r["parts"].split()]
         assert sorted(in_bom) == sorted(parts)
-        assert sum(int(r["quantity"]) for r in rows if route(r["process"]) == process) == len(parts)
+        assert sum(int(r["quantity"]) for r in lines) == sum(count[p] for p in parts)
     assert not any(r["process"] == "context" for r in rows)
     assert "## Bill of materials" in (out / "report.md").read_text()
 

@@ -23,7 +23,7 @@ from ezdxf.layouts import Modelspace
 from geomgen.export.oserrors import writing
 from geomgen.profiles.contour import PlateProfile, as_circle, split_arcs
 from geomgen.profiles.kerf import kerf_offset
-from geomgen.profiles.label import label_strokes
+from geomgen.profiles.label import label_strokes, note_strokes
 
 CUT = "CUT"
 ENGRAVE = "ENGRAVE"
@@ -96,7 +96,8 @@ def add_profile(msp: Modelspace, profile: PlateProfile, label_profile: PlateProf
                                   dxfattribs={"layer": BEND})
         line.set_xdata(APPID, [(1000, bend.note()), (1040, float(bend.angle_deg)), (1000, bend.direction),
                                (1040, float(bend.inside_radius_mm))])
-    for glyph in label_strokes(label_profile, tol):
+    label = label_strokes(label_profile, tol)
+    for glyph in [*label, *note_strokes(label_profile, tol, avoid=label)]:
         if len(glyph) > 1 and np.allclose(glyph[0], glyph[-1]):
             glyph = glyph[:-1]
         there_and_back = place(np.vstack([glyph, glyph[-2::-1]]))

@@ -53,7 +53,7 @@ def report_data(assembly: Assembly, parameters: dict[str, Any], source: str,
         "warnings": list(assembly.warnings),
         "failures": list(assembly.failures),
         "parts": [{"name": p.name, "kind": p.kind, "volume_mm3": p.volume,
-                   "triangles": int(len(p.faces)),
+                   "triangles": int(len(p.faces)), **({"count": p.count} if p.count > 1 else {}),
                    "placement_at_phase_0": {"translate_mm": list(placements[p.name].translate),
                                             "rotate_z_deg": placements[p.name].rotate_z}}
                   for p in assembly.parts],

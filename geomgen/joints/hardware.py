@@ -16,6 +16,9 @@ from geomgen.parts.solid import Part, cross_section, cylinder_z, part_from_manif
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
 
 STEEL = (0.25, 0.25, 0.28)
+FINE = 0.25
+"""Hardware is faceted this much finer than the template's tolerance: its small circles would
+otherwise lose more than 0.5 % of their area."""
 BEARING_COLOR = (0.75, 0.72, 0.35)
 SCREW_COLOR = (0.12, 0.12, 0.12)
 
@@ -31,7 +34,7 @@ def shaft(name: str, d: float, z0: float, z1: float, *, tol: float, zone: str = 
         raise ValueError(f"shaft {name}: needs d > 0 and z1 > z0 (got d = {d:g}, {z0:g} to {z1:g} mm)")
     x, y = xy
     rod = Rod(d / 2.0, (x, y, z0), (x, y, z1), StockCut(f"ground steel rod D{d:g} {zone}", round(z1 - z0, 3)))
-    return part_from_manifold(name, cylinder_z(d / 2.0, z0, z1, tol).translate((x, y, 0.0)), profile=None,
+    return part_from_manifold(name, cylinder_z(d / 2.0, z0, z1, tol * FINE).translate((x, y, 0.0)), profile=None,
                               thickness=0.0, color=STEEL, kind="shaft", shape=Shape((rod,)))
 
 
@@ -42,7 +45,7 @@ def ring_solid(name: str, r_in: float, r_out: float, z0: float, height: float, *
     a spacer."""
     x, y = xy
     prof = PlateProfile(circle_contour(r_out, x, y), circles=(Circle(x, y, r_in),), label="")
-    solid = m3d.Manifold.extrude(cross_section(prof, tol), height).translate((0.0, 0.0, z0))
+    solid = m3d.Manifold.extrude(cross_section(prof, tol * FINE), height).translate((0.0, 0.0, z0))
     part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=color, kind=kind,
                               shape=Shape((Prism(prof, z0, height, None, stock),)))
     return replace(part, catalogue=catalogue)
@@ -81,17 +84,25 @@ def screw_length(s: Screw, grip: float, *, tapped: bool) -> float:
 
 
 def screws(name: str, s: Screw, length: float, points: list[tuple[float, float]], z_head: float, *,
-           tol: float, up: bool = True) -> Part:
+           tol: float, up: bool = True, grip: float | None = None) -> Part:
     """A set of ISO 4762 screws at ``points`` (mm), heads seated on z = z_head, shanks running down
-    (``up``: heads above) by ``length``; bought, one catalogue line with its count."""
+    (``up``: heads above) by ``length``; bought, one catalogue line with its count.  Past ``grip``
+    (mm, into a tapped hole) the envelope narrows to the tap drill: the thread is cut into the
+    part, so the envelope and the tapped part only touch."""
     sign = 1.0 if up else -1.0
     solids, prims = [], []
+    grip = length if grip is None else min(grip, length)
     for x, y in points:
         h0, h1 = sorted((z_head, z_head + sign * s.k))
-        t0, t1 = sorted((z_head, z_head - sign * length))
-        solids += [cylinder_z(s.dk / 2.0, h0, h1, tol).translate((x, y, 0.0)),
-                   cylinder_z(s.d / 2.0, t0, t1, tol).translate((x, y, 0.0))]
-        prims += [Rod(s.dk / 2.0, (x, y, h0), (x, y, h1)), Rod(s.d / 2.0, (x, y, t0), (x, y, t1))]
+        spans = [(s.d / 2.0, z_head, z_head - sign * grip)]
+        if grip < length:
+            spans.append((s.tap_drill / 2.0, z_head - sign * grip, z_head - sign * length))
+        solids.append(cylinder_z(s.dk / 2.0, h0, h1, tol * FINE).translate((x, y, 0.0)))
+        prims.append(Rod(s.dk / 2.0, (x, y, h0), (x, y, h1)))
+        for r, za, zb in spans:
+            t0, t1 = sorted((za, zb))
+            solids.append(cylinder_z(r, t0, t1, tol * FINE).translate((x, y, 0.0)))
+            prims.append(Rod(r, (x, y, t0), (x, y, t1)))
     solid = m3d.Manifold.batch_boolean(solids, m3d.OpType.Add)
     part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=SCREW_COLOR, kind="screw",
                               shape=Shape(tuple(prims)))

@@ -78,6 +78,11 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
             material = r.material if r.process == "stock" else stock_material
             add(("stock", cut.item, round(cut.length_mm, 2), cut.drilling), cut.item, "stock", material, size,
                 r.part, [])
+    for part in assembly.parts:                # holes reamed or tapped after cutting
+        if part.profile is not None and part.dxf:
+            for c in part.profile.circles:
+                if c.note:
+                    add(("machining", c.note), c.note, "machining", "", f"hole {2 * c.r:g} mm as cut", part.name, [])
     for st in assembly.stacks:                 # the retaining rings on the shafts
         for it in st.items:
             if it.what.startswith("DIN 47"):

@@ -174,7 +174,9 @@ def _check_not_all_refused(assembly: Assembly, routes: list[Route], settings: Ma
         raise ParamError(f"the {settings.sheet[0]:g} x {settings.sheet[1]:g} mm sheet takes none of the "
                          f"{len(plates)} plate parts", key="manufacturing.sheet",
                          allowed=f"at least {need[0]:.1f} x {need[1]:.1f} mm (the smallest plate with its gaps)")
-    made = [p for p in assembly.parts if p.shape is not None and not p.catalogue and p.kind not in CONTEXT_KINDS]
+    # what a laser or a printer makes (stock cuts, such as shafts and spacers, are sawn)
+    made = [p for p in assembly.parts if p.shape is not None and not p.catalogue and p.kind not in CONTEXT_KINDS
+            and made_primitives(p.shape).add]
     extents = [np.sort(np.ptp(p.vertices, axis=0))[::-1] for p in made]
     bed = np.sort(np.asarray(settings.printer_bed, dtype=float))[::-1]
     if extents and not any(np.all(e <= bed) for e in extents):

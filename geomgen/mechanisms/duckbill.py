@@ -14,6 +14,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
+import shapely
 
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.catch import catch
@@ -43,7 +44,7 @@ def jaws(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> tuple[
     common = dict(apex=H, top_y=top, gap=dk.joint_gap, z0=z[0], z1=z[1], thickness=dk.thickness,
                   radius=mf.bend_radius, k=mf.k_factor, lug_height=dk.lug_height, hole_d=dk.lug_hole)
     back = Jaw(tilt_deg=math.degrees(g.theta_o1), back=True, **common)     # type: ignore[arg-type]
-    front = Jaw(tilt_deg=math.degrees(g.theta_o2), back=False, **common)   # type: ignore[arg-type]
+    front = _clear_holes(p, g, Jaw(tilt_deg=math.degrees(g.theta_o2), back=False, **common))  # type: ignore[arg-type]
     r, c = p.plug.diameter / 2.0, p.plug.clearance
     inside = (z[1] - z[0]) / 2.0 - dk.thickness
     if r + c > inside:
@@ -75,7 +76,49 @@ def jaw_parts(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], colo
 
 def _moved(jaw: Jaw, origin: tuple[float, float]) -> Jaw:
     """The jaw in a frame whose origin is ``origin`` (arm frame, mm)."""
-    return replace(jaw, apex=(jaw.apex[0] - origin[0], jaw.apex[1] - origin[1]), top_y=jaw.top_y - origin[1])
+    holes = None if jaw.hole_xy is None else tuple((x - origin[0], y - origin[1]) for x, y in jaw.hole_xy)
+    return replace(jaw, apex=(jaw.apex[0] - origin[0], jaw.apex[1] - origin[1]), top_y=jaw.top_y - origin[1],
+                   hole_xy=holes)
+
+
+LUG_EDGE = 1.5
+"""Least material between a lug hole and the lug's edge, mm."""
+TAP_WALL = 1.0
+"""Least material between a tapped hole in the front plate and pin E's slot, mm."""
+TAP_D = 3.3
+"""Tap drill of the lugs' M4 screws (ISO 2306), mm."""
+
+
+def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
+    """The front jaw with its lug holes where their tapped holes in the front plate keep
+    ``TAP_WALL`` from pin E's slot: the default places if they do, else the two places in the
+    lug furthest apart that do (arm frame).
+
+    Raises:
+        ParamError: the lug has no two such places.
+    """
+    dk = p.duckbill
+    s = np.linspace(g.s_closed, g.s_closed + p.cam.stroke, 64)
+    E = kin.pin_E(g, kin.theta1(g, s))
+    slot = shapely.LineString(E).buffer((dk.pin_diameter + dk.fit_clearance) / 2.0 + 0.5 + TAP_D / 2.0 + TAP_WALL)
+    if not any(slot.intersects(shapely.Point(h)) for h in jaw.holes()):
+        return jaw
+    x0, x1, y0, y1 = jaw.lug_box()
+    m = LUG_EDGE + jaw.hole_d / 2.0
+    xs, ys = np.arange(x0 + m, x1 - m + 1e-9, 0.25), np.arange(y0 + m, y1 - m + 1e-9, 0.25)
+    pts = [(float(x), float(y)) for x in xs for y in ys if not slot.intersects(shapely.Point(x, y))]
+    need = jaw.hole_d + 2.0
+    best, far = None, need
+    for i, a in enumerate(pts):
+        for b in pts[i + 1:]:
+            d = math.hypot(a[0] - b[0], a[1] - b[1])
+            if d > far + 1e-9:
+                best, far = (a, b), d
+    if best is None:
+        raise ParamError(f"the front duckbill's lug has no two places for its holes clear of pin E's slot (the tapped "
+                         f"holes {TAP_WALL:g} mm from it, {need:g} mm apart)", key="duckbill.lug_height",
+                         allowed="a taller lug")
+    return replace(jaw, hole_xy=tuple(sorted(best)))
 
 
 def beak_data(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> dict[str, object]:

@@ -28,7 +28,7 @@ from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms import planter_joints as pj
-from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts
+from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts, jaws
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -262,6 +262,8 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     out[f"arm{k}/back_duckbill_plate"] = Poses(cpos, back)
     out[f"arm{k}/back_duckbill"] = Poses(cpos, back)
     out[f"arm{k}/pin_E"] = out[f"arm{k}/spring_pin_lever"] = Poses(cpos, back)
+    out[f"arm{k}/back_lug_screws"] = out[f"arm{k}/back_lug_spacers"] = Poses(cpos, back)
+    out[f"arm{k}/front_lug_screws"] = out[f"arm{k}/front_lug_spacers"] = Poses(dpos, front)
     out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
     out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
 
@@ -341,8 +343,11 @@ def _rel(pt, o) -> tuple[float, float]:
     return (pt[0] - o[0], pt[1] - o[1])
 
 
-def _front_plate(p: PlanterParams, g: kin.ArmGeometry, state0: dict[str, np.ndarray], E0: tuple) -> Part:
-    """The front duckbill plate about D, with the slot pin E runs in over the cycle."""
+def _front_plate(p: PlanterParams, g: kin.ArmGeometry, state0: dict[str, np.ndarray], E0: tuple,
+                 taps: list[Circle] | None = None, keep_r: float = math.inf) -> Part:
+    """The front duckbill plate about D, with the slot pin E runs in over the cycle (and the
+    tapped holes ``taps`` its shell's lug is screwed to); it reaches past the slot by at most
+    ``FRONT_REACH``, and never further than ``keep_r`` from D (the back lug's spacers pass there)."""
     dk, tol, D = p.duckbill, p.output.tolerance, g.D
     pin_r = (dk.pin_diameter + dk.fit_clearance) / 2.0
     e_rel = kin.pin_E(g, state0["theta1"]) - np.asarray(D)
@@ -352,8 +357,9 @@ def _front_plate(p: PlanterParams, g: kin.ArmGeometry, state0: dict[str, np.ndar
     slot_b = tuple(u * (r_e.max() + SLOT_SLACK))
     # the pin's travel grown by the bore's radius: a line buffered (a zero-width band would be empty)
     slot = shapely.LineString([slot_a, slot_b]).buffer(pin_r, quad_segs=16)
-    front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + FRONT_REACH))], FRONT_HULL_R).difference(slot)
-    return _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r)], dk.plate_thickness, tol,
+    reach = max(0.0, min(FRONT_REACH, keep_r - FRONT_HULL_R - r_e.max()))
+    front_poly = _hull([(0.0, 0.0), tuple(u * (r_e.max() + reach))], FRONT_HULL_R).difference(slot)
+    return _plate("front_plate", front_poly, [Circle(0.0, 0.0, pin_r), *(taps or [])], dk.plate_thickness, tol,
                   FRONT_COLOR, "plate", "front_duckbill_plate")
 
 
@@ -368,20 +374,25 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
     press_r = dk.pin_diameter / 2.0
     hub = shapely.Point(0.0, 0.0).buffer(max(ARM_HULL_R, pj.arm_hub_radius(plan)), quad_segs=16)
     arm_plate = _plate("arm_plate", shapely.union_all([hub, _hull([C, D], ARM_HULL_R)]).convex_hull,
-                       [*pj.arm_plate_circles(plan), Circle(*C, press_r), Circle(*D, press_r),
-                        *(Circle(x, 0.0, pj.GUIDE_D / 2.0) for x in pj.GUIDE_X)],
+                       [*pj.arm_plate_circles(plan), Circle(*C, press_r, pj.ream(2 * press_r, "H7")),
+                        Circle(*D, press_r, pj.ream(2 * press_r, "H7")),
+                        *(Circle(x, 0.0, pj.GUIDE_D / 2.0, pj.ream(pj.GUIDE_D, "H7")) for x in pj.GUIDE_X)],
                        dk.plate_thickness, tol, ARM_PLATE_COLOR, "plate", "arm_plate")
     cam_outer = Contour(cam.working[::-1].copy() if _area(cam.working) < 0 else cam.working.copy(),
                         np.zeros(len(cam.working)))
-    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(Circle(0.0, 0.0, plan.d / 2.0),), label="cam"),
+    cam_bore = Circle(0.0, 0.0, plan.d / 2.0, pj.ream(plan.d, pj.PRESS))
+    cam_part = extrude_plate("cam", PlateProfile(cam_outer, circles=(cam_bore,), label="cam"),
                              dk.plate_thickness, tol=tol, color=CAM_COLOR, kind="cam")
     rod_poly = shapely.union_all([_band((0.0, 0.0), (g.L1, 0.0), ROD_W),
                                   shapely.Point(0.0, 0.0).buffer(p.cam.roller_radius, quad_segs=32)]
                                  ).difference(pj.guide_slot(plan, g.s_closed, p.cam.stroke))
     rod = _plate("push_rod", rod_poly, [], dk.plate_thickness, tol, ROD_COLOR, "plate", "push_rod")
     # back duckbill: lever plate C-F-E with a bore at C and a pin at E
+    shells = jaws(p, g, z.sheet)
     back_plate = _plate("back_plate", _hull([(0.0, 0.0), _rel(F0, C), _rel(E0, C)], LEVER_HULL_R),
-                        [Circle(0.0, 0.0, pin_r), Circle(*_rel(E0, C), press_r)], dk.plate_thickness, tol,
+                        [Circle(0.0, 0.0, pin_r), Circle(*_rel(E0, C), press_r, pj.ream(2 * press_r, "H7")),
+                         *pj.lug_taps(plan, shells[0], C)],
+                        dk.plate_thickness, tol,
                         BACK_COLOR, "plate", "back_duckbill_plate")
     return {
         "arm_plate": _shift_z(replace(arm_plate, kind="arm"), z.arm[0]),
@@ -391,12 +402,14 @@ def _arm_bodies(p: PlanterParams, g: kin.ArmGeometry, cam: CamProfile, state0: d
         # the pivot pins C and D, pressed into the arm plate, through both duckbill plates; pin E,
         # pressed into the back lever, drives the front plate's slot; the push rod's guide pins
         **pj.pins(plan, z, C, D, _rel(E0, C), tol),
-        "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0), z.front[0]),
+        "front_duckbill_plate": _shift_z(_front_plate(p, g, state0, E0, pj.lug_taps(plan, shells[1], D),
+                                                      pj.lug_keep_r(plan, shells[0], D)), z.front[0]),
         # the duckbills: sheet-metal shells that close into one hollow beak, and the funnel
         # above it that catches the plug (``duckbill``)
         **jaw_parts(p, g, z.sheet, (BACK_COLOR, FRONT_COLOR)),
         "funnel": funnel_part(p, g, z.sheet, FUNNEL_COLOR),
         **pj.arm_hardware(plan, z, tol),
+        **pj.lug_hardware(plan, z, shells, (C, D), dk.thickness, tol),
     }
 
 
@@ -615,7 +628,12 @@ WITHIN_ARM = (("arm_plate", "back_duckbill_plate"), ("arm_plate", "front_duckbil
               ("guide_pins", "back_duckbill_plate"), ("pin_E", "back_duckbill"), ("pin_C", "back_duckbill"),
               ("pin_D", "front_duckbill"), ("spring_pin_arm", "cam"), ("spring_pin_arm", "push_rod"),
               ("spring_pin_arm", "back_duckbill_plate"), ("spring_pin_lever", "arm_plate"),
-              ("spring_pin_lever", "push_rod"), ("spring_pin_lever", "front_duckbill_plate"))
+              ("spring_pin_lever", "push_rod"), ("spring_pin_lever", "front_duckbill_plate"),
+              ("back_lug_spacers", "front_duckbill_plate"), ("back_lug_screws", "front_duckbill"),
+              ("back_lug_spacers", "front_duckbill"), ("front_lug_screws", "back_duckbill"),
+              ("front_lug_spacers", "back_duckbill"), ("front_lug_spacers", "back_duckbill_plate"),
+              ("back_lug_screws", "front_lug_screws"), ("back_lug_spacers", "pin_D"),
+              ("front_lug_spacers", "pin_C"), ("front_lug_spacers", "pin_E"))
 """Pairs of one arm that move against each other beside their joints: the parts a joint holds
 must meet nowhere else (the joint's own seats are followed by the joint check)."""
 
@@ -646,7 +664,7 @@ def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSp
         # the funnel, fixed to the arm, against what moves on it
         pairs += [PairSpec(f"arm{k}/funnel", f"arm{k}/{q}") for q in
                   ("back_duckbill", "front_duckbill", "back_duckbill_plate", "front_duckbill_plate", "push_rod", "cam",
-                   "cam_shaft")]
+                   "cam_shaft", "back_lug_screws", "front_lug_screws", "back_lug_spacers", "front_lug_spacers")]
     for name, (_, k, info) in plug_info.items():
         start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
         window = (start + 1.0, min(start + 170.0, 359.999))

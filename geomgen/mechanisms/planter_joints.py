@@ -104,19 +104,26 @@ def screw_points(pl: Plan) -> list[tuple[float, float]]:
     return [(pl.bolt_r * math.cos(math.radians(a)), pl.bolt_r * math.sin(math.radians(a))) for a in SCREW_ANGLES]
 
 
+def ream(d: float, zone: str) -> str:
+    """The note of a hole reamed to ``zone`` after cutting."""
+    return f"ream Ø{d:g} {zone}"
+
+
 def carrier_circles(pl: Plan, Rd: float, a1: float) -> list[Circle]:
     """The carrier's holes: the bearing seat at A, press holes for the idler and cam shafts."""
-    return [Circle(0.0, 0.0, pl.carrier_bearing.D / 2.0), *(Circle(x, 0.0, pl.d / 2.0) for x in (-Rd, -a1, a1, Rd))]
+    D = pl.carrier_bearing.D
+    return [Circle(0.0, 0.0, D / 2.0, ream(D, SEAT)),
+            *(Circle(x, 0.0, pl.d / 2.0, ream(pl.d, PRESS)) for x in (-Rd, -a1, a1, Rd))]
 
 
 def gear_circles(pl: Plan, key: str) -> list[Circle]:
     """A gear's holes: the sun's press bore; the idler's and planet's bearing seats, and the
     planet's tapped holes for the arm plate's screws."""
     if key == "sun_gear":
-        return [Circle(0.0, 0.0, pl.d / 2.0)]
-    seat = [Circle(0.0, 0.0, pl.gear_bearing.D / 2.0)]
+        return [Circle(0.0, 0.0, pl.d / 2.0, ream(pl.d, PRESS))]
+    seat = [Circle(0.0, 0.0, pl.gear_bearing.D / 2.0, ream(pl.gear_bearing.D, SEAT))]
     if key == "planet":
-        seat += [Circle(x, y, pl.screw.tap_drill / 2.0) for x, y in screw_points(pl)]
+        seat += [Circle(x, y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}") for x, y in screw_points(pl)]
     return seat
 
 
@@ -170,7 +177,8 @@ def arm_hardware(pl: Plan, layers, tol: float) -> dict[str, Part]:
     pts = screw_points(pl)
     return {"cam_shaft": hardware.shaft("cam_shaft", pl.d, layers.car[0] - pl.ring.s, layers.cam[1], tol=tol),
             "planet_bearing": hardware.bearing("planet_bearing", pl.gear_bearing, _gear_bearing_z(pl, layers), tol=tol),
-            "arm_screws": hardware.screws("arm_screws", pl.screw, pl.screw_len, pts, layers.arm[1], tol=tol),
+            "arm_screws": hardware.screws("arm_screws", pl.screw, pl.screw_len, pts, layers.arm[1], tol=tol,
+                                          grip=layers.arm[1] - layers.gear[1]),
             "spacers": hardware.spacers("spacers", 2.0 * pl.screw.d, pl.screw.hole_medium, pts, layers.gear[1],
                                         layers.arm[0] - layers.gear[1], tol=tol)}
 
@@ -315,10 +323,15 @@ def joints(pl: Plan, g, a1: float, spring: bool, roller_r: float) -> tuple[Joint
     for k in (1, 2):
         a = f"arm{k}/"
         out += arm_joints(pl, k, g.C, g.D, e_from_c, roller_r)
-        for shell, plate in (("back_duckbill", "back_duckbill_plate"), ("front_duckbill", "front_duckbill_plate")):
-            out.append(Joint(f"arm {k} {shell.replace('_', ' ')} shell on its plate", (a + shell, a + plate), "fixed",
-                             "2 x ISO 4762 M4 through the lug's holes (ISO 273 medium)",
-                             why="the lug's holes; the screws and their spacers are not modelled"))
+        for side in ("back", "front"):
+            shell, plate = f"{side}_duckbill", f"{side}_duckbill_plate"
+            out += [Joint(f"arm {k} {side} duckbill shell on its plate", (a + shell, a + plate), "fixed",
+                          f"2 x ISO 4762 {pl.screw.thread} through the lug's holes (ISO 273 medium), over spacers, "
+                          "into tapped holes", why="the lug's holes"),
+                    Joint(f"arm {k} {side} lug screws", (a + f"{side}_lug_screws", a + plate), "fixed",
+                          f"ISO 4762 {pl.screw.thread}", why="they hold the shell"),
+                    Joint(f"arm {k} {side} lug spacers", (a + f"{side}_lug_spacers", a + plate), "fixed",
+                          "spacer sleeves on the screws", why="they carry the lug at the sheet layer")]
         out.append(Joint(f"arm {k} funnel on the arm", (a + "funnel", a + "arm_plate"), "fixed",
                          "bracket riveted to its seam tab (not modelled)", why="the funnel is fixed to the arm"))
         if spring:
@@ -331,3 +344,58 @@ def joints(pl: Plan, g, a1: float, spring: bool, roller_r: float) -> tuple[Joint
                     Joint(f"arm {k} spring on its pins", (a + "spring", a + "spring_pin_arm"), "revolute",
                           "its hooks on the anchor pins", why="the spring stretches between them")]
     return tuple(out)
+
+
+def lug_screw_length(pl: Plan, grip: float, plate_t: float) -> float:
+    """The longest standard screw through ``grip`` (the lug and its spacer) that stays within the
+    tapped plate of ``plate_t`` (mm): it must not come out of the plate's far face.
+
+    Raises:
+        GeometryError: none engages the plate.
+    """
+    fit = [x for x in pl.screw.lengths if grip < x <= grip + plate_t + 1e-9]
+    if not fit:
+        raise GeometryError(f"no ISO 4762 {pl.screw.thread} screw reaches into the duckbill plate through its "
+                            f"{grip:g} mm lug and spacer", key="hardware.screw", allowed="another thread")
+    return max(fit)
+
+
+def lug_holes(jaw, pivot: tuple[float, float]) -> list[tuple[float, float]]:
+    """A shell's lug holes in its pivot's frame (the shell's and its plate's), mm."""
+    return [(hx - pivot[0], hy - pivot[1]) for hx, hy in jaw.holes()]
+
+
+def lug_hardware(pl: Plan, layers, jaws_: tuple, pivots: tuple, sheet_t: float, tol: float) -> dict[str, Part]:
+    """Each shell's lug screws, heads on the lug's inner face, through spacers from its plate's
+    top face to the lug, tapped into the plate; in the pivot's frame."""
+    out = {}
+    for key, jaw, pivot, plate in zip(("back", "front"), jaws_, pivots, (layers.back, layers.front)):
+        pts = lug_holes(jaw, pivot)
+        lug0 = layers.sheet[0]
+        grip = sheet_t + (lug0 - plate[1])
+        length = lug_screw_length(pl, grip, plate[1] - plate[0])
+        out[f"{key}_lug_screws"] = hardware.screws(f"{key}_lug_screws", pl.screw, length, pts, lug0 + sheet_t,
+                                                   tol=tol, grip=grip)
+        out[f"{key}_lug_spacers"] = hardware.spacers(f"{key}_lug_spacers", lug_spacer_d(pl), pl.screw.hole_medium,
+                                                     pts, plate[1], lug0 - plate[1], tol=tol)
+    return out
+
+
+LUG_CLEAR = 1.0
+"""Least radial gap between the front plate and the back lug's spacers, which pass its layer, mm."""
+
+
+def lug_spacer_d(pl: Plan) -> float:
+    """Outside diameter of the lug spacers: their bore with a 1 mm wall, mm."""
+    return pl.screw.hole_medium + 2.0
+
+
+def lug_keep_r(pl: Plan, back_jaw, D: tuple[float, float]) -> float:
+    """How far from D the front plate may reach: short of the back lug's spacers, which stand
+    through its layer (they turn about D as the jaws open, at a fixed distance), mm."""
+    return min(math.hypot(x - D[0], y - D[1]) for x, y in back_jaw.holes()) - lug_spacer_d(pl) / 2.0 - LUG_CLEAR
+
+
+def lug_taps(pl: Plan, jaw, pivot: tuple[float, float]) -> list[Circle]:
+    """The tapped holes a shell's lug screws go into, in its plate (pivot frame)."""
+    return [Circle(x, y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}") for x, y in lug_holes(jaw, pivot)]

@@ -224,7 +224,8 @@ def _with_hole(part: Part, x: float, y: float, z0: float, tol: float) -> Part:
     from geomgen.parts.solid import extrude_plate
     from geomgen.profiles.contour import Circle
     assert part.profile is not None
-    prof = replace(part.profile, circles=(*part.profile.circles, Circle(x, y, PIN_D_MM / 2.0)))
+    prof = replace(part.profile, circles=(*part.profile.circles, Circle(x, y, PIN_D_MM / 2.0,
+                                                                        f"ream Ø{PIN_D_MM:g} H7")))
     plate = extrude_plate(part.name, prof, part.thickness, tol=tol, color=part.color, kind=part.kind, dxf=part.dxf)
     v = plate.vertices.copy()
     v[:, 2] += z0

@@ -34,11 +34,13 @@ class Contour:
 
 @dataclass(frozen=True)
 class Circle:
-    """A round hole: centre (mm) and radius (mm)."""
+    """A round hole: centre (mm) and radius (mm); ``note`` is the work it needs after cutting
+    (``ream Ø12 H7``, ``tap M4``), engraved beside it and listed in the BOM."""
 
     cx: float
     cy: float
     r: float
+    note: str = ""
 
 
 @dataclass(frozen=True)

@@ -46,6 +46,8 @@ class Jaw:
         z0, z1: the walls' outer faces (z0: the near wall, which carries the lug).
         thickness, radius, k: sheet thickness, inside bend radius, K-factor.
         lug_height: how far the lug stands above the mouth.  hole_d: its bolt holes.
+        hole_xy: where the lug's two holes are (x, y), if not at 0.3 and 0.7 of its length
+            at mid-height (to keep them off what lies behind the lug).
     """
 
     apex: tuple[float, float]
@@ -60,6 +62,7 @@ class Jaw:
     k: float
     lug_height: float
     hole_d: float
+    hole_xy: tuple[tuple[float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         if not 0.0 < self.tilt_deg < 45.0:
@@ -110,6 +113,8 @@ class Jaw:
 
     def holes(self) -> list[tuple[float, float]]:
         """The lug's two bolt holes (x, y)."""
+        if self.hole_xy is not None:
+            return [tuple(h) for h in self.hole_xy]       # type: ignore[misc]
         x0, x1, y0, y1 = self.lug_box()
         return [(x0 + (x1 - x0) * f, (y0 + y1) / 2.0) for f in (0.3, 0.7)]
 
