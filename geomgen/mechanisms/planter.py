@@ -26,8 +26,9 @@ import shapely
 
 from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
-from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.mechanisms.assembly import Assembly, Poses, fixed
 from geomgen.mechanisms import planter_joints as pj
+from geomgen.mechanisms.planter_pairs import APART_MARGIN, apart, arm_discs, planter_pairs
 from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts, jaws
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
@@ -506,8 +507,16 @@ def build(p: PlanterParams) -> Assembly:
     metrics["spring"] = spring
     failures = spring_failures(spring)
     warnings = [*warnings, *failures]
-    return Assembly("planter", tuple(parts), motion, _pairs(plug_info, 360.0 / gt.z_sun, arm_parts),
-                    _derived(p, g, specs, a1, a2, cam), metrics, references,
+    discs = arm_discs(arm_parts[1], motion, gt.Rd)
+    pairs = planter_pairs(plug_info, 360.0 / gt.z_sun, arm_parts, discs, gt.Rd)
+    derived = _derived(p, g, specs, a1, a2, cam)
+    rigid = [q for q in arm_parts[1].values() if q.kind != "spring"]
+    derived["cross_arm_pairs_apart"] = {
+        "count": sum(1 for a in rigid for b in rigid
+                     if apart(discs[a.name.split("/", 1)[1]], discs[b.name.split("/", 1)[1]], gt.Rd)),
+        "rule": f"not swept: a part of each arm whose discs about their arm's B (holding the part at every phase) "
+                f"stay more than {APART_MARGIN:g} mm apart while the two B's are 2 Rd apart in every direction"}
+    return Assembly("planter", tuple(parts), motion, pairs, derived, metrics, references,
                     tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures),
                     pj.joints(plan, g, a1, spring is not None, p.cam.roller_radius),
                     tuple(pj.shaft_stacks(plan, layers)))
@@ -610,67 +619,6 @@ def planter_metrics(p: PlanterParams, g: kin.ArmGeometry, paths: dict, st: dict,
     references = {"spacings": {"published": [280, 310, 345], "source": "seed 000, Tab. 2"},
                   "trajectory_height_mm": {"published": "> 200", "source": "seed 000, goal (5)"}}
     return metrics, references
-
-
-WITH_PLANET = frozenset({"planet_bearing", "arm_plate", "arm_screws", "spacers", "pin_C", "pin_D", "guide_pins",
-                         "spring_pin_arm"})
-"""An arm's parts fixed to its planet gear (they never move against it)."""
-WITH_CARRIER = frozenset({"cam", "cam_shaft"})
-"""An arm's parts fixed to the carrier."""
-WITHIN_ARM = (("arm_plate", "back_duckbill_plate"), ("arm_plate", "front_duckbill_plate"),
-              ("back_duckbill_plate", "front_duckbill_plate"), ("push_rod", "arm_plate"),
-              ("push_rod", "back_duckbill_plate"), ("push_rod", "front_duckbill_plate"), ("cam", "arm_plate"),
-              ("cam", "back_duckbill_plate"), ("cam_shaft", "arm_plate"), ("arm_screws", "cam"),
-              ("arm_screws", "push_rod"), ("arm_screws", "back_duckbill_plate"),
-              ("back_duckbill", "front_duckbill_plate"), ("front_duckbill", "back_duckbill_plate"),
-              ("pin_C", "front_duckbill_plate"), ("pin_D", "back_duckbill_plate"), ("pin_C", "push_rod"),
-              ("pin_D", "push_rod"), ("pin_E", "arm_plate"), ("pin_E", "push_rod"), ("guide_pins", "cam"),
-              ("guide_pins", "back_duckbill_plate"), ("pin_E", "back_duckbill"), ("pin_C", "back_duckbill"),
-              ("pin_D", "front_duckbill"), ("spring_pin_arm", "cam"), ("spring_pin_arm", "push_rod"),
-              ("spring_pin_arm", "back_duckbill_plate"), ("spring_pin_lever", "arm_plate"),
-              ("spring_pin_lever", "push_rod"), ("spring_pin_lever", "front_duckbill_plate"),
-              ("back_lug_spacers", "front_duckbill_plate"), ("back_lug_screws", "front_duckbill"),
-              ("back_lug_spacers", "front_duckbill"), ("front_lug_screws", "back_duckbill"),
-              ("front_lug_spacers", "back_duckbill"), ("front_lug_spacers", "back_duckbill_plate"),
-              ("back_lug_screws", "front_lug_screws"), ("back_lug_spacers", "pin_D"),
-              ("front_lug_spacers", "pin_C"), ("front_lug_spacers", "pin_E"))
-"""Pairs of one arm that move against each other beside their joints: the parts a joint holds
-must meet nowhere else (the joint's own seats are followed by the joint check)."""
-
-
-def _pairs(plug_info: dict, mesh_period: float, arm_parts: dict) -> tuple[PairSpec, ...]:
-    pairs: list[PairSpec] = []
-    # the spring stretches as the jaws open: its rigid envelope (at its closed length) is not swept
-    names1 = [q.name for q in arm_parts[1].values() if q.kind != "spring"]
-    names2 = [q.name for q in arm_parts[2].values() if q.kind != "spring"]
-    for a in names1:
-        for b in names2:
-            pairs.append(PairSpec(a, b))
-    for k, names in ((1, names1), (2, names2)):
-        other = 3 - k
-        for a in names:
-            key = a.split("/", 1)[1]
-            if key not in WITH_PLANET:
-                pairs.append(PairSpec(a, f"arm{k}/planet_gear"))
-            if key not in WITH_CARRIER:
-                pairs.append(PairSpec(a, "carrier_plate"))
-            pairs += [PairSpec(a, "sun_gear"), PairSpec(a, f"idler_{k}"),
-                      PairSpec(a, f"idler_{other}"), PairSpec(a, f"arm{other}/planet_gear")]
-        pairs += [PairSpec("sun_gear", f"idler_{k}", "mesh", mesh_period),
-                  PairSpec(f"idler_{k}", f"arm{k}/planet_gear", "mesh", mesh_period),
-                  # the two jaws of one arm, which close face to face across the joint gap
-                  PairSpec(f"arm{k}/back_duckbill", f"arm{k}/front_duckbill")]
-        pairs += [PairSpec(f"arm{k}/{a}", f"arm{k}/{b}") for a, b in WITHIN_ARM]
-        # the funnel, fixed to the arm, against what moves on it
-        pairs += [PairSpec(f"arm{k}/funnel", f"arm{k}/{q}") for q in
-                  ("back_duckbill", "front_duckbill", "back_duckbill_plate", "front_duckbill_plate", "push_rod", "cam",
-                   "cam_shaft", "back_lug_screws", "front_lug_screws", "back_lug_spacers", "front_lug_spacers")]
-    for name, (_, k, info) in plug_info.items():
-        start = (info["plant_phase"] + 180.0 * (k - 1)) % 360.0
-        window = (start + 1.0, min(start + 170.0, 359.999))
-        for part in ("back_duckbill", "front_duckbill"):
-            pairs.append(PairSpec(name, f"arm{k}/{part}", "clearance", None, window))
-    return tuple(pairs)
 
 
 def finish_metrics(metrics: dict, results: list) -> dict:

@@ -176,6 +176,29 @@ def _box(q: Primitive) -> tuple[np.ndarray, np.ndarray]:
     return pts.min(axis=0), pts.max(axis=0)
 
 
+def _round(q: Primitive) -> tuple[float, float, float, float, float] | None:
+    """(cx, cy, r, z0, z1) of a primitive that is a cylinder along z (a rod standing up, or an
+    unplaced prism of a round outline), else None (mm)."""
+    if isinstance(q, Rod) and q.radius_end is None and q.start[:2] == q.end[:2]:
+        return q.start[0], q.start[1], q.radius, min(q.start[2], q.end[2]), max(q.start[2], q.end[2])
+    if isinstance(q, Prism) and q.frame is None:
+        from geomgen.profiles.contour import as_circle
+        c = as_circle(q.profile.outer)
+        if c is not None:
+            return c.cx, c.cy, c.r, q.z0, q.z0 + q.height
+    return None
+
+
+def _touch(a: Primitive, b: Primitive, box_a, box_b) -> bool:
+    """Whether two primitives may touch: exactly for two cylinders along z, else by their bounds."""
+    if not (np.all(box_a[0] <= box_b[1] + 1e-9) and np.all(box_b[0] <= box_a[1] + 1e-9)):
+        return False
+    ra, rb = _round(a), _round(b)
+    if ra is None or rb is None:
+        return True
+    return float(np.hypot(ra[0] - rb[0], ra[1] - rb[1])) <= ra[2] + rb[2] + 1e-9
+
+
 def pieces(shape: Shape) -> list[Shape]:
     """The shape's primitives grouped into pieces whose bounds touch (a set of screws: one
     piece per screw, its head and shank together), in the order of their first primitive;
@@ -193,7 +216,7 @@ def pieces(shape: Shape) -> list[Shape]:
 
     for i in range(len(boxes)):
         for j in range(i + 1, len(boxes)):
-            if np.all(boxes[i][0] <= boxes[j][1] + 1e-9) and np.all(boxes[j][0] <= boxes[i][1] + 1e-9):
+            if _touch(shape.add[i], shape.add[j], boxes[i], boxes[j]):
                 group[root(j)] = root(i)
     out: dict[int, list[Primitive]] = {}
     for i, q in enumerate(shape.add):
