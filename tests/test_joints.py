@@ -118,8 +118,9 @@ def test_a_broken_slot_is_a_collision_and_exit_1(tmp_path, monkeypatch):
     """With the slot left uncut (the old zero-width band), pin E sits in solid plate: exit 1."""
     real = planter._front_plate
 
-    def no_slot(p, g, state0, E0):
-        part = real(p, g, state0, E0)
+    def no_slot(*args, **kw):
+        p = args[0]
+        part = real(*args, **kw)
         prof = replace(part.profile, holes=())
         from geomgen.parts.solid import extrude_plate
         return extrude_plate(part.name, prof, part.thickness, tol=p.output.tolerance, color=part.color,
@@ -143,5 +144,10 @@ def test_report_has_the_joint_table(planter_out):
     assert report["manufacturing"]["shafts"][0]["length_mm"] == 40.0
     assert "## Joints" in (planter_out / "report.md").read_text()
     bom = (planter_out / "bom.csv").read_text()
-    assert "bearing 61801-2RS 12x21x5,bought,,,5" in bom and "ISO 4762 M4x12,bought,,,6" in bom
-    assert "DIN 471 12x1,bought,,,14" in bom
+    # 5 bearings: the carrier's, 2 idlers', 2 planets'; screws: 3 per arm plate and 2 per back lug
+    # (M4x12), 2 per front lug (M4x8), each into its own tapped hole; rings: 2 on the sun shaft and
+    # 3 on each idler and cam shaft
+    assert "bearing 61801-2RS 12x21x5,bought,,,5," in bom
+    assert "ISO 4762 M4x12,bought,,,10," in bom and "ISO 4762 M4x8,bought,,,4," in bom
+    assert "tap M4,machining,,hole 3.3 mm as cut,14," in bom
+    assert "DIN 471 12x1,bought,,,14," in bom

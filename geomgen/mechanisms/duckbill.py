@@ -87,12 +87,14 @@ TAP_WALL = 1.0
 """Least material between a tapped hole in the front plate and pin E's slot, mm."""
 TAP_D = 3.3
 """Tap drill of the lugs' M4 screws (ISO 2306), mm."""
+FRONT_PLATE_R = 9.0
+"""Half the width of the front duckbill plate about its axis from D towards pin E, mm."""
 
 
 def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
     """The front jaw with its lug holes where their tapped holes in the front plate keep
-    ``TAP_WALL`` from pin E's slot: the default places if they do, else the two places in the
-    lug furthest apart that do (arm frame).
+    ``TAP_WALL`` from pin E's slot and from the plate's edge: the default places if they do,
+    else the two places in the lug furthest apart that do (arm frame).
 
     Raises:
         ParamError: the lug has no two such places.
@@ -101,12 +103,15 @@ def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
     s = np.linspace(g.s_closed, g.s_closed + p.cam.stroke, 64)
     E = kin.pin_E(g, kin.theta1(g, s))
     slot = shapely.LineString(E).buffer((dk.pin_diameter + dk.fit_clearance) / 2.0 + 0.5 + TAP_D / 2.0 + TAP_WALL)
-    if not any(slot.intersects(shapely.Point(h)) for h in jaw.holes()):
+    # and within the front plate, which runs from D towards E, with a wall round the tapped hole
+    plate = shapely.LineString([g.D, tuple(E[0])]).buffer(FRONT_PLATE_R - TAP_D / 2.0 - TAP_WALL)
+    room = plate.difference(slot)
+    if all(room.contains(shapely.Point(h)) for h in jaw.holes()):
         return jaw
     x0, x1, y0, y1 = jaw.lug_box()
     m = LUG_EDGE + jaw.hole_d / 2.0
     xs, ys = np.arange(x0 + m, x1 - m + 1e-9, 0.25), np.arange(y0 + m, y1 - m + 1e-9, 0.25)
-    pts = [(float(x), float(y)) for x in xs for y in ys if not slot.intersects(shapely.Point(x, y))]
+    pts = [(float(x), float(y)) for x in xs for y in ys if room.contains(shapely.Point(x, y))]
     need = jaw.hole_d + 2.0
     best, far = None, need
     for i, a in enumerate(pts):
@@ -115,9 +120,9 @@ def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
             if d > far + 1e-9:
                 best, far = (a, b), d
     if best is None:
-        raise ParamError(f"the front duckbill's lug has no two places for its holes clear of pin E's slot (the tapped "
-                         f"holes {TAP_WALL:g} mm from it, {need:g} mm apart)", key="duckbill.lug_height",
-                         allowed="a taller lug")
+        raise ParamError(f"the front duckbill's lug has no two places for its holes on the front plate clear of pin "
+                         f"E's slot (the tapped holes {TAP_WALL:g} mm from it and from the plate's edge, {need:g} mm "
+                         "apart)", key="duckbill.lug_height", allowed="a taller lug")
     return replace(jaw, hole_xy=tuple(sorted(best)))
 
 

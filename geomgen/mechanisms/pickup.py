@@ -24,7 +24,8 @@ import shapely
 from geomgen.kinematics.cam import law
 from geomgen.kinematics.fourbar import FourBar, closure_residual, grashof, published_residuals, \
     solve_pose, transmission_angle, working_range
-from geomgen.mechanisms.linkage_joints import pickup_joints
+from geomgen.joints.hardware import shaft
+from geomgen.mechanisms.linkage_joints import pickup_joints, pickup_stacks
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -196,14 +197,21 @@ def _layout(p: PickupParams) -> Layout:
 
 
 def _linkage_parts(p: PickupParams, lay: Layout) -> list[Part]:
-    """Frame plate, crank, follower and arm, cut from plate with pin bores."""
+    """Frame plate, crank, follower and arm, cut from plate with pin bores, and the four pins:
+    O and A pressed into the frame plate, C and D into the arm (their bores the pin's own, H7),
+    the crank and the follower turning on them (bores with the template's play)."""
     lk, tol = p.linkage, p.output.tolerance
     bore = PIN_D + p.effector.fit_clearance
-    return [_link("frame_plate", lk.l4, FRAME_W, [(0.0, 0.0), lay.A], bore, LINK_T, Z_FRAME, tol, FRAME_COLOR),
+    frame = _link("frame_plate", lk.l4, FRAME_W, [(0.0, 0.0), lay.A], PIN_D, LINK_T, Z_FRAME, tol, FRAME_COLOR)
+    arm = _link("arm", lk.l5, ARM_W, [(0.0, 0.0), (0.0, -lk.l2), (0.0, -lk.l5)], PIN_D, LINK_T, Z_ARM, tol,
+                LINK_COLOR)
+    pins = [shaft(f"pin_{n}", PIN_D, z0, z1, tol=tol, zone="m6", xy=xy) for n, xy, z0, z1 in (
+        ("O", (0.0, 0.0), Z_FRAME, Z_LINK + LINK_T), ("A", lay.A, Z_FRAME, Z_LINK + LINK_T),
+        ("C", (0.0, 0.0), Z_LINK, Z_ARM + LINK_T), ("D", (0.0, -lk.l2), Z_LINK, Z_ARM + LINK_T))]
+    return [frame,
             _link("crank", lk.l1, LINK_W, [(0.0, 0.0), (lk.l1, 0.0)], bore, LINK_T, Z_LINK, tol, LINK_COLOR),
             _link("follower", lk.l3, LINK_W, [(0.0, 0.0), (lk.l3, 0.0)], bore, LINK_T, Z_LINK, tol, LINK_COLOR),
-            _link("arm", lk.l5, ARM_W, [(0.0, 0.0), (0.0, -lk.l2), (0.0, -lk.l5)], bore, LINK_T, Z_ARM, tol,
-                  LINK_COLOR)]
+            arm, *pins]
 
 
 def _clamp_plates(p: PickupParams, lay: Layout) -> list[Part]:
@@ -292,11 +300,14 @@ def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], pha
     zero = np.zeros(n)
     u = fb.arm_dir(st["psi"])
     psi_deg = np.degrees(st["psi"])
-    out = {"frame_plate": fixed((0.0, 0.0, 0.0), 0.0, n),
+    out = {"frame_plate": fixed((0.0, 0.0, 0.0), 0.0, n), "pin_O": fixed((0.0, 0.0, 0.0), 0.0, n),
+           "pin_A": fixed((0.0, 0.0, 0.0), 0.0, n),
            "crank": Poses(np.zeros((n, 3)), np.degrees(pose["phi"])),
            "follower": Poses(np.tile([A[0], A[1], 0.0], (n, 1)),
                              np.degrees(np.arctan2(pose["D"][:, 1] - A[1], pose["D"][:, 0] - A[0]))),
            "arm": Poses(np.column_stack([pose["C"], zero]), psi_deg),
+           "pin_C": Poses(np.column_stack([pose["C"], zero]), psi_deg),
+           "pin_D": Poses(np.column_stack([pose["C"], zero]), psi_deg),
            "cylinder_II": Poses(np.column_stack([pose["E"], zero]), psi_deg)}
     eff = pose["E"] + u * st["ext"][:, None]
     out["finger_cylinder"] = Poses(np.column_stack([eff, zero]), psi_deg)
@@ -325,6 +336,12 @@ def _pairs(p: PickupParams, fixed_parts: list[str]) -> list[PairSpec]:
     pairs += [PairSpec(f"pad_{side}", "gripped_block", "clearance", None, (0.0, 0.0)) for side, _ in SIDES]
     pairs += [PairSpec("arm", "frame_plate"), PairSpec("finger_cylinder", "frame_plate"),
               PairSpec("clamp_plate_left", "frame_plate"), PairSpec("clamp_plate_right", "frame_plate")]
+    # the pins against the links they do not join, and against what is fixed to the tray
+    pins = {"pin_O": ("frame_plate", "crank"), "pin_A": ("frame_plate", "follower"),
+            "pin_C": ("arm", "crank"), "pin_D": ("arm", "follower")}
+    links = ("frame_plate", "crank", "follower", "arm")
+    pairs += [PairSpec(pin, q) for pin, own in pins.items() for q in links if q not in own]
+    pairs += [PairSpec(pin, q) for pin in ("pin_C", "pin_D") for q in fixed_parts]
     return pairs
 
 
@@ -343,10 +360,12 @@ def build(p: PickupParams) -> Assembly:
     derived = {"branch": lay.branch, "frame_tilt_deg": -p.linkage.theta2,
                "stages_deg": {nme: [a, b] for nme, a, b in segs},
                "A_mm": list(lay.A), "E_pick_mm": list(map(float, lay.E_pick)),
-               "designed_contacts_not_swept": ["pads and plates on the gripped block (the grip)",
-                                               "pins at A, B, C, D"]}
+               "designed_contacts_not_swept": ["pads and plates on the gripped block (the grip)"],
+               "joints_checked_not_swept": ["the pins O, A, C, D in their bores (joint_checks)"]}
     return Assembly("pickup", tuple(parts), motion, tuple(_pairs(p, fixed_parts)), derived, metrics, refs, (),
-                    360.0, joints=pickup_joints(PIN_D, p.effector.fit_clearance, BOLT_D))
+                    360.0, joints=pickup_joints(PIN_D, p.effector.fit_clearance, BOLT_D, p.linkage.l1, p.linkage.l2,
+                                                p.linkage.l3, lay.A),
+                    stacks=pickup_stacks())
 
 
 def pickup_metrics(p: PickupParams, fb: FourBar, branch: int, working: dict) -> tuple[dict, dict]:

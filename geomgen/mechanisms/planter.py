@@ -29,7 +29,7 @@ from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, Poses, fixed
 from geomgen.mechanisms import planter_joints as pj
 from geomgen.mechanisms.planter_pairs import APART_MARGIN, apart, arm_discs, planter_pairs
-from geomgen.mechanisms.duckbill import beak_data, catch_metrics, funnel_part, jaw_parts, jaws
+from geomgen.mechanisms.duckbill import FRONT_PLATE_R, beak_data, catch_metrics, funnel_part, jaw_parts, jaws
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -156,7 +156,7 @@ SHEET_GAP = 2.0
 """Axial gap between the front plate and the duckbill shells, mm."""
 CARRIER_MARGIN = 6.0
 """The carrier bar reaches this far past the planets' tip circles, mm."""
-ARM_HULL_R, LEVER_HULL_R, FRONT_HULL_R = 12.0, 7.0, 9.0
+ARM_HULL_R, LEVER_HULL_R, FRONT_HULL_R = 12.0, 7.0, FRONT_PLATE_R
 """Rounding of the arm plate, the back lever plate and the front plate about their points, mm."""
 FRONT_REACH, SLOT_SLACK = 8.0, 0.5
 """The front plate reaches this far past the slot, which is this much longer each end than pin E travels, mm."""
