@@ -391,3 +391,40 @@ def test_sheet_reports_the_corner_its_nest_uses(outputs):
             y1 = max(p.bounds[3] for p in outlines)
             w, h = s["used_mm"]
             assert x1 <= w + 1e-6 <= s["size_mm"][0] + 1e-6 and y1 <= h + 1e-6 <= s["size_mm"][1] + 1e-6
+
+
+FREECAD_OVERLAPS = """
+import itertools, json, sys, Part
+solids = Part.read(sys.argv[-2]).Solids
+out = []
+for (i, a), (j, b) in itertools.combinations(enumerate(solids), 2):
+    if a.BoundBox.intersect(b.BoundBox):
+        v = a.common(b).Volume
+        if v > 0.5:
+            out.append([i, j, v])
+json.dump(out, open(sys.argv[-1], "w"))
+"""
+
+
+@pytest.mark.skipif(shutil.which("freecadcmd") is None, reason="freecad not installed")
+@pytest.mark.parametrize("name", ["seedmeter", "planter", "pickup"])
+def test_no_two_step_solids_overlap_but_a_named_press_fit(outputs, name, tmp_path):
+    """FreeCAD's common() of every two solids of the STEP (shafts, bearings and screws in place):
+    none over 0.5 mm^3, unless the joint table names a press fit between their parts."""
+    out = outputs[name]
+    report = _report(out)
+    names = [s["part"] for s in report["manufacturing"]["step_solids"]]
+    press = {frozenset(j["parts"]) for j in report["manufacturing"]["joints"]
+             if j["clearance_um"] is not None and j["clearance_um"][1] <= 0}
+    script = tmp_path / "overlaps.py"
+    script.write_text(FREECAD_OVERLAPS)
+    result = tmp_path / "o.json"
+    subprocess.run(["freecadcmd", str(script), "--pass", str(out / "assembly.step"), str(result)],
+                   capture_output=True, text=True, timeout=900)
+    if not result.exists():          # older freecadcmd runs the script with no arguments after it
+        script.write_text(FREECAD_OVERLAPS.replace("sys.argv[-2]", repr(str(out / "assembly.step"))).replace(
+            "sys.argv[-1]", repr(str(result))))
+        subprocess.run(["freecadcmd", str(script)], capture_output=True, text=True, timeout=900)
+    bad = [(names[i], names[j], v) for i, j, v in json.loads(result.read_text())
+           if frozenset((names[i], names[j])) not in press]
+    assert not bad

@@ -127,6 +127,8 @@ FRAME_W, LINK_W, ARM_W = 30.0, 20.0, 24.0
 """Widths of the frame plate, of the crank and follower, and of the arm, mm."""
 CYL2_HALF, CYL2_LEN = 15.0, 60.0
 """Cylinder II's envelope: half its section and its length along the arm, mm."""
+MOUNT_GAP = 0.0
+"""Between the arm's face and cylinder II's envelope, which is screwed to it, mm."""
 BOLT_D, BOLT_INSET = 4.0, 8.0
 """The clamp plate's bolt bores and their distance from the plate's root, mm."""
 PAD_OVER = 5.0
@@ -192,7 +194,9 @@ def _layout(p: PickupParams) -> Layout:
     pose_pick = solve_pose(fb, np.array([psi_pick]), branch)
     assert pose_pick is not None                   # the working range holds the pick-up pose
     A = (float(fb.A[0]), float(fb.A[1]))
-    return Layout(fb, branch, working, psi_pick, A, Z_ARM + LINK_T / 2.0, y_tip,
+    # cylinder II's flange is screwed to the arm's face: the effector's mid plane lies its half
+    # section off that face, so that its envelope stands beside the arm, not through it
+    return Layout(fb, branch, working, psi_pick, A, Z_ARM + LINK_T + MOUNT_GAP + CYL2_HALF, y_tip,
                   y_tip - TRAY_GAP + p.linkage.tray_offset, pose_pick["E"][0])
 
 

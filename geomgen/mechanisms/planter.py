@@ -328,13 +328,18 @@ def _train_parts(p: PlanterParams, specs: tuple[GearSpec, GearSpec, GearSpec], a
     bores, bearing seats and tapped holes (``planter_joints``), and the train's shafts and bearings."""
     gt, tol = p.gear_train, p.output.tolerance
     gears = {}
-    for key, spec in zip(("sun_gear", "idler", "planet"), specs):
+    # each planet turns against its arm plate by its mesh angle: its tapped holes turn back by it
+    _, turn = mesh_angles(p)
+    keys = (("sun_gear", "sun_gear", specs[0], 0.0), ("idler", "idler", specs[1], 0.0),
+            ("planet_1", "planet", specs[2], turn[0]), ("planet_2", "planet", specs[2], turn[1]))
+    for key, kind, spec, t in keys:
         outline, _ = gear_outline(spec, tol)
-        prof = PlateProfile(outline, circles=tuple(pj.gear_circles(plan, key)), label=f"{key} m{gt.m:g} z{spec.z}")
+        prof = PlateProfile(outline, circles=tuple(pj.gear_circles(plan, kind, turn_deg=t)),
+                            label=f"{kind} m{gt.m:g} z{spec.z}")
         gears[key] = extrude_plate(key, prof, gt.b, tol=tol, color=GEAR_COLOR, kind="gear")
     car_poly = _hull([(-gt.Rd, 0.0), (gt.Rd, 0.0)], radii(specs[2]).ra + CARRIER_MARGIN)
     return [gears["sun_gear"], *(replace(gears["idler"], name=f"idler_{k}") for k in (1, 2)),
-            *(replace(gears["planet"], name=f"arm{k}/planet_gear") for k in (1, 2)),
+            *(replace(gears[f"planet_{k}"], name=f"arm{k}/planet_gear") for k in (1, 2)),
             _plate("carrier_plate", car_poly, pj.carrier_circles(plan, gt.Rd, a1), lay.car[1] - lay.car[0], tol,
                    CARRIER_COLOR, "plate", "carrier_plate"),
             *pj.train_hardware(plan, lay, a1, tol)]
@@ -461,13 +466,21 @@ def _derived(p: PlanterParams, g: kin.ArmGeometry, specs: tuple[GearSpec, GearSp
     }
 
 
-def _layout(p: PlanterParams, g: kin.ArmGeometry, a1: float, plugs: dict, omega: float,
-            spring: dict | None = None) -> Layout:
+def mesh_angles(p: PlanterParams) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Each arm's idler and planet turn at phase 0 that mesh them (deg); the planet's is also its
+    turn against its arm plate, which the screws between them follow."""
     gt = p.gear_train
     mesh_sun = tuple(math.degrees(mesh_rotation(gt.z_sun, 0.0, gt.z_idler, math.radians(180.0 * (k - 1))))
                      for k in (1, 2))
     mesh_planet = tuple(math.degrees(mesh_rotation(gt.z_idler, math.radians(mesh_sun[k - 1]), gt.z_planet,
                                                    math.radians(180.0 * (k - 1)))) for k in (1, 2))
+    return (mesh_sun[0], mesh_sun[1]), (mesh_planet[0], mesh_planet[1])
+
+
+def _layout(p: PlanterParams, g: kin.ArmGeometry, a1: float, plugs: dict, omega: float,
+            spring: dict | None = None) -> Layout:
+    gt = p.gear_train
+    mesh_sun, mesh_planet = mesh_angles(p)
     return Layout(gt.Rd, a1, planet_turn_ratio(p), 1.0 + gt.z_sun / gt.z_idler, (mesh_sun[0], mesh_sun[1]),
                   (mesh_planet[0], mesh_planet[1]), g.C, g.D, _layers(p), plugs, omega,
                   None if spring is None else (tuple(spring["anchors_mm"]["arm_plate"]),
@@ -504,8 +517,14 @@ def build(p: PlanterParams) -> Assembly:
     motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega, spring))
     metrics, references = planter_metrics(p, g, paths, state0, omega)
     _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
+    named = {q.name: q for q in parts}
+    gap, at = pj.spring_path_gap(named, motion, (spring["coil_D_mm"] + spring["wire_d_mm"]) / 2.0)
+    spring["front_plate_gap_mm"] = gap
     metrics["spring"] = spring
     failures = spring_failures(spring)
+    if gap <= 0.0:
+        failures.append(f"the tension spring, in the front duckbill plate's layer, runs into that plate at carrier "
+                        f"phase {at:g} deg ({gap:.2f} mm)")
     warnings = [*warnings, *failures]
     discs = arm_discs(arm_parts[1], motion, gt.Rd)
     pairs = planter_pairs(plug_info, 360.0 / gt.z_sun, arm_parts, discs, gt.Rd)

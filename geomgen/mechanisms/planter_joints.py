@@ -116,14 +116,17 @@ def carrier_circles(pl: Plan, Rd: float, a1: float) -> list[Circle]:
             *(Circle(x, 0.0, pl.d / 2.0, ream(pl.d, PRESS)) for x in (-Rd, -a1, a1, Rd))]
 
 
-def gear_circles(pl: Plan, key: str) -> list[Circle]:
+def gear_circles(pl: Plan, key: str, *, turn_deg: float = 0.0) -> list[Circle]:
     """A gear's holes: the sun's press bore; the idler's and planet's bearing seats, and the
-    planet's tapped holes for the arm plate's screws."""
+    planet's tapped holes for the arm plate's screws, in the planet's frame, which is turned
+    ``turn_deg`` from its arm plate's."""
     if key == "sun_gear":
         return [Circle(0.0, 0.0, pl.d / 2.0, ream(pl.d, PRESS))]
     seat = [Circle(0.0, 0.0, pl.gear_bearing.D / 2.0, ream(pl.gear_bearing.D, SEAT))]
     if key == "planet":
-        seat += [Circle(x, y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}") for x, y in screw_points(pl)]
+        c, s = math.cos(math.radians(-turn_deg)), math.sin(math.radians(-turn_deg))
+        seat += [Circle(c * x - s * y, s * x + c * y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}")
+                 for x, y in screw_points(pl)]
     return seat
 
 
@@ -399,3 +402,29 @@ def lug_keep_r(pl: Plan, back_jaw, D: tuple[float, float]) -> float:
 def lug_taps(pl: Plan, jaw, pivot: tuple[float, float]) -> list[Circle]:
     """The tapped holes a shell's lug screws go into, in its plate (pivot frame)."""
     return [Circle(x, y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}") for x, y in lug_holes(jaw, pivot)]
+
+
+def spring_path_gap(parts: dict[str, Part], motion, radius: float, k: int = 1) -> tuple[float, float]:
+    """The least gap (mm) between arm k's spring, a round of ``radius`` from pin to pin, and its
+    front duckbill plate, which shares its layer, over a turn in 0.25 deg steps, and its phase
+    (deg): the spring stretches, so the sweep cannot take it as a rigid part."""
+    from geomgen.profiles.contour import discretize
+    ph = np.arange(0.0, 360.0, 0.25)
+    poses = motion(ph)
+    front = parts[f"arm{k}/front_duckbill_plate"]
+    assert front.profile is not None
+    plate = shapely.Polygon(discretize(front.profile.outer, 0.01))
+    a = poses[f"arm{k}/spring_pin_arm"].matrices() @ np.array([*_pin_xy(parts[f"arm{k}/spring_pin_arm"]), 0.0, 1.0])
+    b = poses[f"arm{k}/spring_pin_lever"].matrices() @ np.array([*_pin_xy(parts[f"arm{k}/spring_pin_lever"]), 0.0, 1.0])
+    inv = np.linalg.inv(poses[f"arm{k}/front_duckbill_plate"].matrices())
+    la, lb = (inv @ a[..., None])[..., 0], (inv @ b[..., None])[..., 0]
+    gaps = np.array([shapely.LineString([pa[:2], pb[:2]]).distance(plate) for pa, pb in zip(la, lb)]) - radius
+    i = int(np.argmin(gaps))
+    return float(gaps[i]), float(ph[i])
+
+
+def _pin_xy(pin: Part) -> tuple[float, float]:
+    """A pin's axis (x, y) in its frame, mm."""
+    rod = pin.shape.add[0] if pin.shape is not None else None
+    assert rod is not None and hasattr(rod, "start")
+    return float(rod.start[0]), float(rod.start[1])

@@ -242,7 +242,8 @@ def _anchor_pin(name: str, x: float, y: float, z0: float, z1: float, tol: float)
 def with_spring(p: PlanterParams, bodies: dict[str, Part], spring: dict, layers) -> dict[str, Part]:
     """One arm's parts with the spring's anchor pins pressed into the arm plate and the back
     lever (``spring_pin_arm``, ``spring_pin_lever``), and the spring (a bought part: its envelope
-    at its closed length, in the back lever's layer)."""
+    at its closed length between the pins' surfaces, in the front plate's layer, which is free
+    between the pins: the back lever's own layer holds the lever)."""
     from geomgen.parts.solid import cylinder_z, part_from_manifold
     tol = p.output.tolerance
     fx, fy = spring["anchors_mm"]["arm_plate"]
@@ -251,17 +252,19 @@ def with_spring(p: PlanterParams, bodies: dict[str, Part], spring: dict, layers)
     # each pin pressed into its plate: separate parts, so that each plate stays one slab
     out["arm_plate"] = _with_hole(bodies["arm_plate"], fx, fy, layers.arm[0], tol)
     out["back_duckbill_plate"] = _with_hole(bodies["back_duckbill_plate"], lx, ly, layers.back[0], tol)
-    out["spring_pin_arm"] = _anchor_pin("spring_pin_arm", fx, fy, layers.arm[0], layers.back[1], tol)
-    out["spring_pin_lever"] = _anchor_pin("spring_pin_lever", lx, ly, layers.back[0], layers.back[1], tol)
+    out["spring_pin_arm"] = _anchor_pin("spring_pin_arm", fx, fy, layers.arm[0], layers.front[1], tol)
+    out["spring_pin_lever"] = _anchor_pin("spring_pin_lever", lx, ly, layers.back[0], layers.front[1], tol)
     # the envelope between the pins at closed, in its own frame: from the fixed pin along +x,
-    # in the back layer's middle (the motion turns it to the lever's pin and stretches it)
+    # in the front layer's middle (the motion turns it to the lever's pin and stretches it);
+    # its hooks round the pins are left out, so that it meets neither pin
     length = spring["installed_length_mm"]
     r = (spring["coil_D_mm"] + spring["wire_d_mm"]) / 2.0
-    z_mid = (layers.back[0] + layers.back[1]) / 2.0
-    env = cylinder_z(r, 0.0, length, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z_mid))
+    z_mid = (layers.front[0] + layers.front[1]) / 2.0
+    hook = PIN_D_MM / 2.0 + 0.5
+    env = cylinder_z(r, hook, length - hook, tol).rotate((0.0, 90.0, 0.0)).translate((0.0, 0.0, z_mid))
     part = part_from_manifold("spring", env, profile=None, thickness=0.0, color=(0.8, 0.5, 0.1), kind="spring")
     from dataclasses import replace
     from geomgen.parts.shape import Rod, Shape
-    shape = Shape((Rod(r, (0.0, 0.0, z_mid), (length, 0.0, z_mid)),))
+    shape = Shape((Rod(r, (hook, 0.0, z_mid), (length - hook, 0.0, z_mid)),))
     out["spring"] = replace(part, shape=shape, catalogue=spring["designation"])
     return out
