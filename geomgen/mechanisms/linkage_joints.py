@@ -10,6 +10,7 @@ from __future__ import annotations
 from geomgen.joints import fits
 from geomgen.joints.model import FRAME, Joint, Seat
 from geomgen.joints.stack import Stack, stack_of
+from geomgen.parts.solid import Part
 
 SHAFT_ZONE = "h6"
 
@@ -27,10 +28,38 @@ def _press(name: str, parts: tuple[str, str], d: float, element: str) -> Joint:
                  "pressed on ground rod")
 
 
+def _zones(fit: str) -> tuple[str, str]:
+    """``D10/h6`` -> (``D10``, ``h6``)."""
+    bore, shaft = fit.split("/")
+    return bore, shaft
+
+
+def seedmeter_shafts(p, zl: dict[str, tuple[float, float]], tol: float) -> tuple[list[Part], tuple[Stack, ...]]:
+    """Each side's fixed sun shaft (ground rod of the sun's bore), from the carrier's inner face
+    to the port plate it is screwed to, and its stack (the machine frame, z along the rows)."""
+    from geomgen.joints.hardware import shaft
+    car, gears, port = zl["carrier_plate"], zl["gears"], zl["port_plate"]
+    parts, stacks = [], []
+    for side, sign in (("left", -1.0), ("right", 1.0)):
+        z0, z1 = sorted((sign * car[0], sign * port[0]))
+        parts.append(shaft(f"{side}/sun_shaft", p.gear_train.sun_bore, z0, z1, tol=tol))
+        c0, c1 = sorted((sign * car[0], sign * car[1]))
+        g0, g1 = sorted((sign * gears[0], sign * gears[1]))
+        face = z1 if sign > 0 else z0
+        stacks.append(stack_of(f"{side}/sun_shaft", [("carrier (turns on it)", c0, c1), ("sun gear (pressed)", g0, g1),
+                                                     ("port plate's face", face, face)]))
+    return parts, tuple(stacks)
+
+
 def seedmeter_joints(p, n: int) -> tuple[Joint, ...]:
-    """The seed meter's joints: each side's housing on the frame, the sun fixed in it, the carrier
-    turning on the sun shaft, the planets on their shafts, the manifolds on their planets."""
+    """The seed meter's joints: each side's housing and port plate on the frame, the sun shaft
+    screwed to the port plate, the sun pressed onto it and the carrier turning on it; the
+    manifolds, pressed into their planets, are the planets' shafts and turn in the carriers."""
     gt, cr = p.gear_train, p.carrier
+    d, dm = gt.sun_bore, gt.planet_bore
+    run = _zones(fits.nearest_clearance_fit(cr.fit_clearance, d, shaft_zone=SHAFT_ZONE))
+    run_m = _zones(fits.nearest_clearance_fit(cr.fit_clearance, dm, shaft_zone=SHAFT_ZONE))
+    c_run, c_run_m = fits.fit_clearance(*run, d), fits.fit_clearance(*run_m, dm)
     out: list[Joint] = [Joint("hopper on the frame", ("hopper", FRAME), "fixed", "4 x ISO 4762 M5 into the frame",
                               why="the hopper is fixed")]
     for side in ("left", "right"):
@@ -41,16 +70,27 @@ def seedmeter_joints(p, n: int) -> tuple[Joint, ...]:
                       "4 x ISO 4762 M4", why="the air chamber's plate is fixed"),
                 Joint(f"{side} hopper end plate", (s + "hopper_end_plate", "hopper"), "fixed", "4 x ISO 4762 M4",
                       why="it closes the hopper's end"),
-                _press(f"{side} sun gear on the sun shaft", (s + "sun_gear", s + "housing"), gt.sun_bore,
-                       f"pressed onto the fixed sun shaft D{gt.sun_bore:g} {SHAFT_ZONE}"),
-                _pin_joint(f"{side} carrier on the sun shaft", (s + "carrier_plate", s + "sun_gear"), cr.sun_shaft_bore,
-                           cr.fit_clearance, f"its bore on the sun shaft D{cr.sun_shaft_bore:g} {SHAFT_ZONE}")]
+                Joint(f"{side} sun shaft on the port plate", (s + "sun_shaft", s + "port_plate"), "fixed",
+                      "3 x ISO 4762 M5 through the port plate into the shaft's end", why="the sun does not turn"),
+                Joint(f"{side} sun gear on the sun shaft", (s + "sun_gear", s + "sun_shaft"), "fixed", "press fit",
+                      ("P7", SHAFT_ZONE), d, d, fits.fit_clearance("P7", SHAFT_ZONE, d), "pressed on ground rod",
+                      (Seat(s + "sun_shaft", (0.0, 0.0), d / 2.0, s + "sun_gear", 0.0),)),
+                Joint(f"{side} carrier on the sun shaft", (s + "carrier_plate", s + "sun_shaft"), "revolute",
+                      f"its bore on the sun shaft D{d:g} {SHAFT_ZONE}", run, d, d, c_run,
+                      f"the ISO fit whose clearance holds carrier.fit_clearance = {cr.fit_clearance:g} mm",
+                      (Seat(s + "sun_shaft", (0.0, 0.0), d / 2.0, s + "carrier_plate", c_run[0] / 2000.0),))]
         for i in range(1, n + 1):
-            out += [_pin_joint(f"{side} planet {i} on the carrier", (f"{s}planet_gear_{i}", s + "carrier_plate"),
-                               cr.planet_shaft_bore, cr.fit_clearance,
-                               f"planet shaft D{cr.planet_shaft_bore:g} {SHAFT_ZONE} in the carrier's bore"),
-                    _press(f"manifold {i} on its {side} planet", (f"manifold_{i}", f"{s}planet_gear_{i}"),
-                           gt.planet_bore, f"its journal pressed into the planet's D{gt.planet_bore:g} bore")]
+            m = f"manifold_{i}"
+            seat = Seat(m, (0.0, 0.0), dm / 2.0, f"{s}planet_gear_{i}", 0.0)
+            out += [Joint(f"manifold {i} pressed into its {side} planet", (f"{s}planet_gear_{i}", m), "fixed",
+                          "press fit", ("P7", SHAFT_ZONE), dm, dm, fits.fit_clearance("P7", SHAFT_ZONE, dm),
+                          "the manifold tube is the planet's shaft", (seat,))]
+            if side == "left":
+                out.append(Joint(f"manifold {i} in the carriers", (m, s + "carrier_plate"), "revolute",
+                                 f"the tube D{dm:g} in the carriers' bores", run_m, dm, dm, c_run_m,
+                                 f"the ISO fit whose clearance holds carrier.fit_clearance = {cr.fit_clearance:g} mm",
+                                 tuple(Seat(m, (0.0, 0.0), dm / 2.0, f"{sd}/carrier_plate", c_run_m[0] / 2000.0)
+                                       for sd in ("left", "right"))))
     return tuple(out)
 
 

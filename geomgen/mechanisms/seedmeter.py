@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 
 from geomgen.kinematics import seedmeter as kin
-from geomgen.mechanisms.linkage_joints import seedmeter_joints
+from geomgen.mechanisms.linkage_joints import seedmeter_joints, seedmeter_shafts
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
@@ -208,6 +208,7 @@ def seedmeter_motion(lay: Layout, phase_deg: np.ndarray) -> dict[str, Poses]:
             out[f"{side}/{name}"] = fixed((0.0, 0.0, _z_place(side, lay.z_of[name])), 0.0, n)
         out[f"{side}/carrier_plate"] = Poses(
             np.tile([0.0, 0.0, _z_place(side, lay.z_of["carrier_plate"])], (n, 1)), -ph)
+        out[f"{side}/sun_shaft"] = fixed((0.0, 0.0, 0.0), 0.0, n)
     out["hopper"] = fixed((0.0, 0.0, lay.hopper_z0), 0.0, n)
     return out
 
@@ -403,7 +404,8 @@ def build(p: SeedMeterParams) -> Assembly:
     section = _hopper(p, ratio)
     psi0 = planet_start_angles(p)
     plates = _plates(p, _profiles(p, sun_outline, planet_outline, section, psi0), zl)
-    parts = _named_parts(gt.N, plates, _manifolds(p, zl))
+    shafts, stacks = seedmeter_shafts(p, zl, tol)
+    parts = [*_named_parts(gt.N, plates, _manifolds(p, zl)), *shafts]
     mesh0 = tuple(math.degrees(mesh_rotation(gt.Z1, 0.0, gt.Z2, math.radians(a))) for a in psi0)
     z_of = {"sun_gear": zl["gears"], "planet_gear": zl["gears"], "carrier_plate": zl["carrier_plate"],
             "port_plate": zl["port_plate"], "housing": zl["housing"], "hopper_end_plate": zl["hopper_end_plate"]}
@@ -416,7 +418,7 @@ def build(p: SeedMeterParams) -> Assembly:
     refs["hopper.overall_width_mm"] = {"published": 130.0, "source": "seed 002, section 3.3 (Dc)"}
     return Assembly("seedmeter", tuple(parts), partial(seedmeter_motion, lay), _pairs(gt.N, 360.0 / gt.Z1),
                     derived, metrics, refs, tuple(warnings), 360.0, SeedMeterData(section, tuple(psi0), ratio),
-                    joints=seedmeter_joints(p, gt.N))
+                    joints=seedmeter_joints(p, gt.N), stacks=stacks)
 
 
 def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:
@@ -440,6 +442,8 @@ def _pairs(n: int, mesh_period_deg: float) -> tuple[PairSpec, ...]:
                       PairSpec(a, f"{side}/port_plate")]
         pairs += [PairSpec(f"{side}/sun_gear", f"{side}/carrier_plate"),
                   PairSpec(f"{side}/carrier_plate", f"{side}/housing")]
+        # the fixed sun shaft against what turns past it (its seats are the joint check's)
+        pairs += [PairSpec(f"{side}/sun_shaft", q) for q in (*planets, *ms)]
     return tuple(pairs)
 
 
