@@ -151,3 +151,40 @@ def test_report_has_the_joint_table(planter_out):
     assert "ISO 4762 M4x12,bought,,,10," in bom and "ISO 4762 M4x8,bought,,,4," in bom
     assert "tap M4,machining,,hole 3.3 mm as cut,14," in bom
     assert "DIN 471 12x1,bought,,,14," in bom
+
+
+def test_a_screw_head_in_the_cams_way_is_found(tmp_path, monkeypatch):
+    """Screws on a bolt circle the cam sweeps over: the sweep finds their heads (exit 1)."""
+    from geomgen.mechanisms import planter_joints
+    monkeypatch.setattr(planter_joints, "BOLT_ROOM", -4.0)
+    out = tmp_path / "o"
+    assert main(["check", str(TEMPLATES / "planter.toml"), "--out", str(out), "-q", "--step", "10"]) == 1
+    pairs = json.loads((out / "report.json").read_text())["interference"]["pairs"]
+    hit = {(p["a"], p["b"]) for p in pairs if p["collides"]}
+    assert ("arm1/arm_screws", "arm1/cam") in hit
+
+
+def _with_hardware(tmp_path, table: str):
+    path = tmp_path / "planter.toml"
+    path.write_text((TEMPLATES / "planter.toml").read_text() + f"\n[hardware]\n{table}\n")
+    return path
+
+
+def test_hardware_named_in_the_template_is_used_and_checked(tmp_path, capsys):
+    p = load_params(_with_hardware(tmp_path, 'bearing = "6001"'))
+    asm = planter.build(p)
+    seat = max(c.r for c in asm.part("arm1/planet_gear").profile.circles)
+    assert seat == 14.0                                             # 6001: 12 x 28 x 8
+    row = next(j for j in asm.joints if j.joint == "arm 1 planet on the cam shaft")
+    assert row.element == "bearing 6001-2RS 12x28x8" and row.why == "named in [hardware]"
+    bad = _with_hardware(tmp_path, 'bearing = "6201"')             # 10 mm wide: not in a 12 mm gear with rings
+    assert main(["check", str(bad), "--out", str(tmp_path / "o"), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert "hardware.load_class" in err or "hardware" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_load_class_with_no_bearing_that_fits_is_refused(tmp_path, capsys):
+    heavy = _with_hardware(tmp_path, 'load_class = "heavy"')         # series 02: none fits the 6 mm carrier
+    assert main(["check", str(heavy), "--out", str(tmp_path / "o"), "-q"]) == 2
+    assert "hardware.load_class" in capsys.readouterr().err
