@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import manifold3d as m3d
+import numpy as np
 
 from geomgen.joints.tables import Bearing, Bush, Screw
 from geomgen.parts.shape import Prism, Rod, Shape, StockCut
@@ -125,3 +126,22 @@ def merged(name: str, parts: list[Part]) -> Part:
     prims = tuple(pr for q in parts if q.shape is not None for pr in q.shape.add)
     return part_from_manifold(name, solid, profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
                               shape=Shape(prims))
+
+
+def spacer_block(name: str, od: float, id_: float, points: list[tuple[float, float]], z0: float, height: float, *,
+                 tol: float) -> Part:
+    """One spacer block round two screws too close for a sleeve each: the hull of their sleeves'
+    discs (``od``) with both bores (``id_``), from z0 by ``height`` (mm), cut from flat bar."""
+    import shapely
+
+    from geomgen.profiles.shapes import polygon_contours
+    (ax, ay), (bx, by) = points
+    hull = shapely.LineString(points).buffer(od / 2.0, quad_segs=16)
+    outer, _ = polygon_contours(hull)
+    prof = PlateProfile(outer, circles=tuple(Circle(x, y, id_ / 2.0) for x, y in points), label="")
+    span = float(np.hypot(bx - ax, by - ay))
+    stock = StockCut(f"steel flat bar {od:g} x {height:g}", round(span + od, 3),
+                     (f"2 holes D{id_:g}, {span:.2f} mm apart, ends rounded R{od / 2:g}",))
+    solid = m3d.Manifold.extrude(cross_section(prof, tol * FINE), height).translate((0.0, 0.0, z0))
+    return part_from_manifold(name, solid, profile=None, thickness=0.0, color=STEEL, kind="spacer",
+                              shape=Shape((Prism(prof, z0, height, None, stock),)))

@@ -112,7 +112,7 @@ def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
     m = LUG_EDGE + jaw.hole_d / 2.0
     xs, ys = np.arange(x0 + m, x1 - m + 1e-9, 0.25), np.arange(y0 + m, y1 - m + 1e-9, 0.25)
     pts = [(float(x), float(y)) for x in xs for y in ys if room.contains(shapely.Point(x, y))]
-    need = jaw.hole_d + 2.0
+    need = jaw.hole_d + 1.0                 # a 1 mm web between them (their spacers join in one block)
     best, far = None, need
     for i, a in enumerate(pts):
         for b in pts[i + 1:]:

@@ -379,8 +379,13 @@ def lug_hardware(pl: Plan, layers, jaws_: tuple, pivots: tuple, sheet_t: float, 
         length = lug_screw_length(pl, grip, plate[1] - plate[0])
         out[f"{key}_lug_screws"] = hardware.screws(f"{key}_lug_screws", pl.screw, length, pts, lug0 + sheet_t,
                                                    tol=tol, grip=grip)
-        out[f"{key}_lug_spacers"] = hardware.spacers(f"{key}_lug_spacers", lug_spacer_d(pl), pl.screw.hole_medium,
-                                                     pts, plate[1], lug0 - plate[1], tol=tol)
+        od = lug_spacer_d(pl)
+        if math.dist(pts[0], pts[1]) < od + 0.5:          # too close for a sleeve each: one block
+            out[f"{key}_lug_spacers"] = hardware.spacer_block(f"{key}_lug_spacers", od, pl.screw.hole_medium, pts,
+                                                              plate[1], lug0 - plate[1], tol=tol)
+        else:
+            out[f"{key}_lug_spacers"] = hardware.spacers(f"{key}_lug_spacers", od, pl.screw.hole_medium, pts,
+                                                         plate[1], lug0 - plate[1], tol=tol)
     return out
 
 
