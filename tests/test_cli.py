@@ -61,7 +61,7 @@ def test_generate_default_out_folder(tmp_path):
     assert r.returncode == 1, r.stderr
     assert "point at each other" in r.stderr
     assert (tmp_path / "out" / "seedmeter" / "report.json").is_file()
-    assert len(list((tmp_path / "out" / "seedmeter" / "stl").glob("*.stl"))) == 23
+    assert len(list((tmp_path / "out" / "seedmeter" / "stl").glob("*.stl"))) == 25  # 10 a side, 4 manifolds, hopper
 
 
 def test_bad_input_exits_2_and_writes_nothing(tmp_path):

@@ -13,7 +13,7 @@ from geomgen.profiles.contour import profile_area
 
 def test_part_names_are_unique(seedmeter_assembly):
     names = [p.name for p in seedmeter_assembly.parts]
-    assert len(names) == len(set(names)) == 2 * 9 + 4 + 1
+    assert len(names) == len(set(names)) == 2 * 10 + 4 + 1       # each side: 9 plates and gears and its sun shaft
     assert set(seedmeter_assembly.placements) == set(names)
 
 
