@@ -127,6 +127,11 @@ def test_a_broken_slot_is_a_collision_and_exit_1(tmp_path, monkeypatch):
                              kind=part.kind)
 
     monkeypatch.setattr(planter, "_front_plate", no_slot)
+    # the joint check finds it, not the sweep: sweep only the pairs of the slot's two plates
+    real_pairs = planter.planter_pairs
+    monkeypatch.setattr(planter, "planter_pairs", lambda *a, **k: tuple(
+        q for q in real_pairs(*a, **k) if {q.a, q.b} <= {"arm1/pin_E", "arm1/front_duckbill_plate",
+                                                          "arm1/back_duckbill_plate"}))
     out = tmp_path / "o"
     assert main(["check", str(TEMPLATES / "planter.toml"), "--out", str(out), "-q"]) == 1
     report = json.loads((out / "report.json").read_text())
@@ -157,6 +162,9 @@ def test_a_screw_head_in_the_cams_way_is_found(tmp_path, monkeypatch):
     """Screws on a bolt circle the cam sweeps over: the sweep finds their heads (exit 1)."""
     from geomgen.mechanisms import planter_joints
     monkeypatch.setattr(planter_joints, "BOLT_ROOM", -4.0)
+    real_pairs = planter.planter_pairs           # the screws' pairs alone, to keep the test short
+    monkeypatch.setattr(planter, "planter_pairs", lambda *a, **k: tuple(
+        q for q in real_pairs(*a, **k) if "arm_screws" in q.a or "arm_screws" in q.b))
     out = tmp_path / "o"
     assert main(["check", str(TEMPLATES / "planter.toml"), "--out", str(out), "-q", "--step", "10"]) == 1
     pairs = json.loads((out / "report.json").read_text())["interference"]["pairs"]
