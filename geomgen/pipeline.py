@@ -124,10 +124,7 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
     phases = np.arange(0.0, assembly.cycle_deg - 1e-9, step)
     progress("interference sweep")
     with tm.stage("sweep"):
-        results = sweep(assembly, phases, progress=progress, workers=sweep_workers() if workers is None else workers)
-        # the joints the sweep does not walk: each seat followed over the cycle; one that fails collides
-        verdicts = check_joints(assembly, assembly.joints)
-        results = [*results, *failed_seats(verdicts)]
+        results, verdicts = _sweep_and_check(assembly, phases, progress, workers)
     after_sweep = registry.get(assembly.mechanism).after_sweep
     if after_sweep is not None:
         with tm.stage("parts"):
@@ -154,6 +151,15 @@ def run(params_path: Path, out_dir: Path | None = None, *, formats: tuple[str, .
         folder.abort(tmp)
         raise
     return Result(target, report)
+
+
+def _sweep_and_check(assembly: Assembly, phases: np.ndarray, progress: Progress, workers: int | None
+                     ) -> tuple[list[PairResult], list[SeatVerdict]]:
+    """The sweep's verdicts, then the joints' seats followed over the cycle (what the sweep does
+    not walk): a seat that fails is one more colliding pair."""
+    results = sweep(assembly, phases, progress=progress, workers=sweep_workers() if workers is None else workers)
+    verdicts = check_joints(assembly, assembly.joints)
+    return [*results, *failed_seats(verdicts)], verdicts
 
 
 def sweep_workers() -> int:
