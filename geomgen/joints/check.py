@@ -59,11 +59,11 @@ def _material(assembly: Assembly, name: str) -> shapely.Geometry:
     return poly.difference(shapely.union_all(cuts)) if cuts else poly
 
 
-def seat_gaps(assembly: Assembly, seat: Seat, phases: np.ndarray) -> np.ndarray:
-    """The seat's radial gap to its bore part's material at each phase (n,), mm: inside one of the
-    profile's round holes, that hole's radius less the centre's offset and the seat's radius;
-    else the distance to the profile's material less the seat's radius (negative: it overlaps)."""
-    poses = assembly.motion(phases)
+def seat_gaps(assembly: Assembly, seat: Seat, poses: dict) -> np.ndarray:
+    """The seat's radial gap to its bore part's material at each of n phases (n,), mm, from every
+    part's ``poses`` there: inside one of the profile's round holes, that hole's radius less the
+    centre's offset and the seat's radius; else the distance to the profile's material less the
+    seat's radius (negative: it overlaps)."""
     m_pin, m_bore = poses[seat.part].matrices(), poses[seat.in_part].matrices()
     world = m_pin @ np.array([seat.centre[0], seat.centre[1], 0.0, 1.0])
     inside = np.linalg.solve(m_bore, world[..., None])[..., 0][:, :2]
@@ -84,10 +84,11 @@ def seat_gaps(assembly: Assembly, seat: Seat, phases: np.ndarray) -> np.ndarray:
 def check_joints(assembly: Assembly, joints: tuple[Joint, ...] | list[Joint]) -> list[SeatVerdict]:
     """Every seat of every joint followed over the cycle in ``CHECK_STEP`` steps."""
     phases = np.arange(0.0, assembly.cycle_deg, CHECK_STEP)
+    poses = assembly.motion(phases) if any(j.seats for j in joints) else {}
     out = []
     for j in joints:
         for s in j.seats:
-            gaps = seat_gaps(assembly, s, phases)
+            gaps = seat_gaps(assembly, s, poses)
             i = int(np.argmin(gaps))
             if s.max_gap is not None and gaps.max() - s.max_gap > s.min_gap - gaps[i]:
                 i = int(np.argmax(gaps))            # a contact: where it lies furthest off

@@ -10,11 +10,13 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class StackItem:
-    """One piece of a stack: what it is and the z range it takes on the shaft, mm."""
+    """One piece of a stack: what it is and the z range it takes on the shaft, mm; ``ring`` is
+    the designation of a retaining ring bought for it (``DIN 471 12x1``), else empty."""
 
     what: str
     z0: float
     z1: float
+    ring: str = ""
 
     @property
     def length(self) -> float:
@@ -65,18 +67,19 @@ class Stack:
                           for it in self.items if it.length > 0]}
 
 
-def stack_of(shaft: str, pieces: list[tuple[str, float, float]]) -> Stack:
-    """A stack of (what, z0, z1) pieces (mm), put in order, with a ``gap`` item wherever one
-    piece ends short of the next.
+def stack_of(shaft: str, pieces: list[tuple]) -> Stack:
+    """A stack of (what, z0, z1) pieces (mm), or (what, z0, z1, ring) for a retaining ring, put
+    in order, with a ``gap`` item wherever one piece ends short of the next.
 
     Raises:
         ValueError: two pieces overlap.
     """
     items: list[StackItem] = []
-    for what, z0, z1 in sorted(pieces, key=lambda q: (q[1], q[2])):
+    for what, z0, z1, *ring in sorted(pieces, key=lambda q: (q[1], q[2])):
         if items and z0 < items[-1].z1 - 1e-9:
             raise ValueError(f"shaft {shaft}: {what} ({z0:g} to {z1:g} mm) overlaps {items[-1].what}")
         if items and z0 > items[-1].z1 + 1e-9:
             items.append(StackItem("gap", items[-1].z1, z0))
-        items.append(StackItem(what, items[-1].z1 if items and abs(z0 - items[-1].z1) <= 1e-9 else z0, z1))
+        items.append(StackItem(what, items[-1].z1 if items and abs(z0 - items[-1].z1) <= 1e-9 else z0, z1,
+                               *ring))
     return Stack(shaft, tuple(items))

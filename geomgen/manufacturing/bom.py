@@ -85,9 +85,8 @@ def bom_rows(assembly: Assembly, workshop: Workshop, files_of: dict[str, list[st
                     add(("machining", c.note), c.note, "machining", "", f"hole {2 * c.r:g} mm as cut", part.name, [])
     for st in assembly.stacks:                 # the retaining rings on the shafts
         for it in st.items:
-            if it.what.startswith("DIN 47"):
-                ring = it.what.removesuffix(" ring")
-                add(("bought", ring), ring, "bought", "", "", st.shaft, [])
+            if it.ring:
+                add(("bought", it.ring), it.ring, "bought", "", "", st.shaft, [])
     if dowels:
         length = 2.0 * ALIGN_PIN_DEPTH
         add(("stock", "dowel"), f"steel dowel D{ALIGN_PIN_D:g}", "stock", "steel",

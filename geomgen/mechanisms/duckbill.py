@@ -17,6 +17,7 @@ import numpy as np
 import shapely
 
 from geomgen.kinematics import planter as kin
+from geomgen.joints import tables
 from geomgen.kinematics.catch import catch
 from geomgen.params.errors import ParamError
 from geomgen.params.planter import PlanterParams
@@ -85,8 +86,6 @@ LUG_EDGE = 1.5
 """Least material between a lug hole and the lug's edge, mm."""
 TAP_WALL = 1.0
 """Least material between a tapped hole in the front plate and pin E's slot, mm."""
-TAP_D = 3.3
-"""Tap drill of the lugs' M4 screws (ISO 2306), mm."""
 FRONT_PLATE_R = 9.0
 """Half the width of the front duckbill plate about its axis from D towards pin E, mm."""
 
@@ -100,11 +99,12 @@ def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
         ParamError: the lug has no two such places.
     """
     dk = p.duckbill
+    tap_d = tables.screw(p.hardware.screw).tap_drill        # the lug screws' tapped holes (planter_joints)
     s = np.linspace(g.s_closed, g.s_closed + p.cam.stroke, 64)
     E = kin.pin_E(g, kin.theta1(g, s))
-    slot = shapely.LineString(E).buffer((dk.pin_diameter + dk.fit_clearance) / 2.0 + 0.5 + TAP_D / 2.0 + TAP_WALL)
+    slot = shapely.LineString(E).buffer((dk.pin_diameter + dk.fit_clearance) / 2.0 + 0.5 + tap_d / 2.0 + TAP_WALL)
     # and within the front plate, which runs from D towards E, with a wall round the tapped hole
-    plate = shapely.LineString([g.D, tuple(E[0])]).buffer(FRONT_PLATE_R - TAP_D / 2.0 - TAP_WALL)
+    plate = shapely.LineString([g.D, tuple(E[0])]).buffer(FRONT_PLATE_R - tap_d / 2.0 - TAP_WALL)
     room = plate.difference(slot)
     if all(room.contains(shapely.Point(h)) for h in jaw.holes()):
         return jaw

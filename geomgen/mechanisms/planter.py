@@ -28,14 +28,14 @@ from geomgen.kinematics import planter as kin
 from geomgen.kinematics.cam import CamCycle, CamProfile, lift, synthesise
 from geomgen.mechanisms.assembly import Assembly, Poses, fixed
 from geomgen.mechanisms import planter_joints as pj
-from geomgen.mechanisms.planter_pairs import APART_MARGIN, apart, arm_discs, planter_pairs
+from geomgen.mechanisms.planter_pairs import APART_MARGIN, arm_discs, far_apart, planter_pairs
 from geomgen.mechanisms.duckbill import FRONT_PLATE_R, beak_data, catch_metrics, funnel_part, jaw_parts, jaws
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
-from geomgen.parts.shape import Rod, Shape, StockCut, translated, union
-from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold, to_manifold
+from geomgen.parts.shape import translated
+from geomgen.parts.solid import Part, cylinder_z, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, Contour, PlateProfile
 from geomgen.profiles.gear import GearSpec, gear_outline, gear_specs, radii
 from geomgen.profiles.gearpair import check_centre_distance, contact_ratio, mesh_rotation
@@ -127,25 +127,6 @@ def _shift_z(part: Part, dz: float) -> Part:
     v[:, 2] += dz
     shape = None if part.shape is None else translated(part.shape, (0.0, 0.0, dz))
     return replace(part, vertices=v, shape=shape)
-
-
-def _pin(x: float, y: float, z0: float, z1: float, d: float, tol: float) -> Part:
-    """A steel pin of diameter ``d`` standing along z at (x, y) from z0 to z1 (mm), cut from rod."""
-    rod = Rod(d / 2.0, (x, y, z0), (x, y, z1), StockCut(f"steel rod D{d:g}", z1 - z0))
-    return part_from_manifold("pin", cylinder_z(d / 2.0, z0, z1, tol).translate((x, y, 0.0)), profile=None,
-                              thickness=0.0, color=(0.2, 0.2, 0.2), kind="pin", shape=Shape((rod,)))
-
-
-def _merge(name: str, parts: list[Part], kind: str, color, profile=None, thickness=0.0) -> Part:
-    """One part from several solids (disjoint or not), by manifold3d union."""
-    solid = None
-    for q in parts:
-        m = to_manifold(q)
-        solid = m if solid is None else solid + m
-    shapes = [q.shape for q in parts if q.shape is not None]
-    shape = union(*shapes) if len(shapes) == len(parts) else None
-    return part_from_manifold(name, solid, profile=profile, thickness=thickness, color=color, kind=kind,
-                              dxf=profile is not None, shape=shape)
 
 
 Z_CARRIER = (-7.0, -1.0)
@@ -342,7 +323,7 @@ def _train_parts(p: PlanterParams, specs: tuple[GearSpec, GearSpec, GearSpec], a
             *(replace(gears[f"planet_{k}"], name=f"arm{k}/planet_gear") for k in (1, 2)),
             _plate("carrier_plate", car_poly, pj.carrier_circles(plan, gt.Rd, a1), lay.car[1] - lay.car[0], tol,
                    CARRIER_COLOR, "plate", "carrier_plate"),
-            *pj.train_hardware(plan, lay, a1, tol)]
+            *pj.train_hardware(plan, lay, tol)]
 
 
 def _rel(pt, o) -> tuple[float, float]:
@@ -517,8 +498,9 @@ def build(p: PlanterParams) -> Assembly:
     motion = partial(planter_motion, p, _layout(p, g, a1, plug_info, omega, spring))
     metrics, references = planter_metrics(p, g, paths, state0, omega)
     _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
-    named = {q.name: q for q in parts}
-    gap, at = pj.spring_path_gap(named, motion, (spring["coil_D_mm"] + spring["wire_d_mm"]) / 2.0)
+    # the poses over a turn, once, for the spring's path and the arms' discs
+    poses = motion(state_phases)
+    gap, at = pj.spring_path_gap(arm_parts[1]["front_duckbill_plate"], poses, state_phases, spring)
     spring["front_plate_gap_mm"] = gap
     metrics["spring"] = spring
     failures = spring_failures(spring)
@@ -526,18 +508,16 @@ def build(p: PlanterParams) -> Assembly:
         failures.append(f"the tension spring, in the front duckbill plate's layer, runs into that plate at carrier "
                         f"phase {at:g} deg ({gap:.2f} mm)")
     warnings = [*warnings, *failures]
-    discs = arm_discs(arm_parts[1], motion, gt.Rd)
-    pairs = planter_pairs(plug_info, 360.0 / gt.z_sun, arm_parts, discs, gt.Rd)
+    far = far_apart(arm_discs(arm_parts[1], poses, state_phases, gt.Rd), gt.Rd)
+    pairs = planter_pairs(plug_info, 360.0 / gt.z_sun, arm_parts, far)
     derived = _derived(p, g, specs, a1, a2, cam)
-    rigid = [q for q in arm_parts[1].values() if q.kind != "spring"]
     derived["cross_arm_pairs_apart"] = {
-        "count": sum(1 for a in rigid for b in rigid
-                     if apart(discs[a.name.split("/", 1)[1]], discs[b.name.split("/", 1)[1]], gt.Rd)),
+        "count": len(far),
         "rule": f"not swept: a part of each arm whose discs about their arm's B (holding the part at every phase) "
                 f"stay more than {APART_MARGIN:g} mm apart while the two B's are 2 Rd apart in every direction"}
     return Assembly("planter", tuple(parts), motion, pairs, derived, metrics, references,
                     tuple(warnings), 360.0, PlanterData(paths, cam, state0), tuple(failures),
-                    pj.joints(plan, g, a1, spring is not None, p.cam.roller_radius),
+                    pj.joints(plan, g, spring is not None, p.cam.roller_radius),
                     tuple(pj.shaft_stacks(plan, layers)))
 
 

@@ -159,7 +159,7 @@ def pins(pl: Plan, layers, C: tuple[float, float], D: tuple[float, float], E_fro
     return out
 
 
-def train_hardware(pl: Plan, layers, a1: float, tol: float) -> list[Part]:
+def train_hardware(pl: Plan, layers, tol: float) -> list[Part]:
     """The sun shaft, the carrier's bearing, and each idler's shaft and bearing (their own frames)."""
     s = pl.ring.s
     z_b = _gear_bearing_z(pl, layers)
@@ -197,7 +197,7 @@ def _bearing_joint(name: str, parts: tuple[str, str], b: tables.Bearing, why: st
                  housing_clearance_um=fits.bearing_clearance("housing", SEAT, b.D))
 
 
-def train_joints(pl: Plan, a1: float, Rd: float) -> list[Joint]:
+def train_joints(pl: Plan) -> list[Joint]:
     """The sun shaft's, the carrier's and the idlers' joints."""
     r, cb, gb = pl.d / 2.0, pl.carrier_bearing, pl.gear_bearing
     out = [Joint("sun shaft in the frame", ("sun_shaft", FRAME), "fixed",
@@ -212,7 +212,7 @@ def train_joints(pl: Plan, a1: float, Rd: float) -> list[Joint]:
            Joint("carrier bearing on the sun shaft", ("carrier_bearing", "carrier_plate"), "fixed",
                  hardware.bearing_designation(cb), (SEAT, "ISO 492"), cb.D, cb.D,
                  fits.bearing_clearance("housing", SEAT, cb.D), "its outer ring pressed into the carrier's seat")]
-    for k, x in ((1, a1), (2, -a1)):
+    for k in (1, 2):
         out += [_fit(f"idler shaft {k} in the carrier", (f"idler_shaft_{k}", "carrier_plate"), "fixed", "press fit",
                      PRESS, SHAFT, pl.d, f"pressed, with a {pl.ring.designation} ring under the carrier",
                      (Seat(f"idler_shaft_{k}", (0.0, 0.0), r, "carrier_plate", 0.0),)),
@@ -223,7 +223,6 @@ def train_joints(pl: Plan, a1: float, Rd: float) -> list[Joint]:
                 Joint(f"idler bearing {k} in its idler", (f"idler_bearing_{k}", f"idler_{k}"), "fixed",
                       hardware.bearing_designation(gb), (SEAT, "ISO 492"), gb.D, gb.D,
                       fits.bearing_clearance("housing", SEAT, gb.D), "its outer ring pressed into the idler's seat")]
-        del x
     return out
 
 
@@ -306,27 +305,29 @@ def shaft_stacks(pl: Plan, layers) -> list[Stack]:
     g0, g1 = layers.gear
     zb = _gear_bearing_z(pl, layers)
     ring = pl.ring.designation
-    gear_part = [(f"{ring} ring", zb - s, zb), (hardware.bearing_designation(gb), zb, zb + gb.B),
-                 (f"{ring} ring", zb + gb.B, zb + gb.B + s)]
-    out = [stack_of("sun_shaft", [("the frame's bracket", car0 - s - FRAME_GRIP, car0 - s),
-                                  (f"{ring} ring", car0 - s, car0),
-                                  (hardware.bearing_designation(cb), car0, car0 + cb.B),
-                                  (f"{ring} ring", car0 + cb.B, car0 + cb.B + s), ("sun gear (pressed)", g0, g1)])]
+
+    def rg(z0: float) -> tuple[str, float, float, str]:
+        return (f"{ring} ring", z0, z0 + s, ring)
+
+    gear_part = [rg(zb - s), (hardware.bearing_designation(gb), zb, zb + gb.B), rg(zb + gb.B)]
+    out = [stack_of("sun_shaft", [("the frame's bracket", car0 - s - FRAME_GRIP, car0 - s), rg(car0 - s),
+                                  (hardware.bearing_designation(cb), car0, car0 + cb.B), rg(car0 + cb.B),
+                                  ("sun gear (pressed)", g0, g1)])]
     for k in (1, 2):
-        out.append(stack_of(f"idler_shaft_{k}", [(f"{ring} ring", car0 - s, car0), ("carrier (pressed)", car0, car1),
+        out.append(stack_of(f"idler_shaft_{k}", [rg(car0 - s), ("carrier (pressed)", car0, car1),
                                                  *gear_part, ("idler's top face", g1, g1)]))
-        out.append(stack_of(f"arm{k}/cam_shaft", [(f"{ring} ring", car0 - s, car0), ("carrier (pressed)", car0, car1),
+        out.append(stack_of(f"arm{k}/cam_shaft", [rg(car0 - s), ("carrier (pressed)", car0, car1),
                                                   *gear_part, ("arm plate (clear of it)", *layers.arm),
                                                   ("cam (pressed)", *layers.cam)]))
     return out
 
 
-def joints(pl: Plan, g, a1: float, spring: bool, roller_r: float) -> tuple[Joint, ...]:
+def joints(pl: Plan, g, spring: bool, roller_r: float) -> tuple[Joint, ...]:
     """Every joint of the planter: the train's, then each arm's, then what hangs on the arms."""
     from geomgen.kinematics.planter import pin_E
     E0 = pin_E(g, np.zeros(1))[0]
     e_from_c = (float(E0[0] - g.C[0]), float(E0[1] - g.C[1]))
-    out = train_joints(pl, a1, g.Rd if hasattr(g, "Rd") else 0.0)
+    out = train_joints(pl)
     for k in (1, 2):
         a = f"arm{k}/"
         out += arm_joints(pl, k, g.C, g.D, e_from_c, roller_r)
@@ -413,27 +414,20 @@ def lug_taps(pl: Plan, jaw, pivot: tuple[float, float]) -> list[Circle]:
     return [Circle(x, y, pl.screw.tap_drill / 2.0, f"tap {pl.screw.thread}") for x, y in lug_holes(jaw, pivot)]
 
 
-def spring_path_gap(parts: dict[str, Part], motion, radius: float, k: int = 1) -> tuple[float, float]:
-    """The least gap (mm) between arm k's spring, a round of ``radius`` from pin to pin, and its
-    front duckbill plate, which shares its layer, over a turn in 0.25 deg steps, and its phase
-    (deg): the spring stretches, so the sweep cannot take it as a rigid part."""
+def spring_path_gap(front: Part, poses: dict, phases: np.ndarray, spring: dict, k: int = 1) -> tuple[float, float]:
+    """The least gap (mm) between arm k's spring, a round of its coil's outside radius from anchor
+    to anchor, and its front duckbill plate ``front``, which shares its layer, at ``phases`` (n,)
+    deg (``poses`` there), and its phase (deg): the spring stretches, so the sweep cannot take it
+    as a rigid part."""
     from geomgen.profiles.contour import discretize
-    ph = np.arange(0.0, 360.0, 0.25)
-    poses = motion(ph)
-    front = parts[f"arm{k}/front_duckbill_plate"]
     assert front.profile is not None
     plate = shapely.Polygon(discretize(front.profile.outer, 0.01))
-    a = poses[f"arm{k}/spring_pin_arm"].matrices() @ np.array([*_pin_xy(parts[f"arm{k}/spring_pin_arm"]), 0.0, 1.0])
-    b = poses[f"arm{k}/spring_pin_lever"].matrices() @ np.array([*_pin_xy(parts[f"arm{k}/spring_pin_lever"]), 0.0, 1.0])
+    (fx, fy), (lx, ly) = spring["anchors_mm"]["arm_plate"], spring["anchors_mm"]["back_lever_from_C"]
+    a = poses[f"arm{k}/spring_pin_arm"].matrices() @ np.array([fx, fy, 0.0, 1.0])
+    b = poses[f"arm{k}/spring_pin_lever"].matrices() @ np.array([lx, ly, 0.0, 1.0])
     inv = np.linalg.inv(poses[f"arm{k}/front_duckbill_plate"].matrices())
     la, lb = (inv @ a[..., None])[..., 0], (inv @ b[..., None])[..., 0]
-    gaps = np.array([shapely.LineString([pa[:2], pb[:2]]).distance(plate) for pa, pb in zip(la, lb)]) - radius
+    lines = shapely.linestrings(np.stack([la[:, :2], lb[:, :2]], axis=1))
+    gaps = shapely.distance(lines, plate) - (spring["coil_D_mm"] + spring["wire_d_mm"]) / 2.0
     i = int(np.argmin(gaps))
-    return float(gaps[i]), float(ph[i])
-
-
-def _pin_xy(pin: Part) -> tuple[float, float]:
-    """A pin's axis (x, y) in its frame, mm."""
-    rod = pin.shape.add[0] if pin.shape is not None else None
-    assert rod is not None and hasattr(rod, "start")
-    return float(rod.start[0]), float(rod.start[1])
+    return float(gaps[i]), float(phases[i])

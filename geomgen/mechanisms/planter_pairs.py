@@ -12,10 +12,6 @@ import numpy as np
 from geomgen.mechanisms.assembly import PairSpec
 from geomgen.parts.solid import Part
 
-STATE_STEP = 0.25
-"""Phase step of the discs' pose ranges, deg."""
-
-
 WITH_PLANET = frozenset({"planet_bearing", "arm_plate", "arm_screws", "spacers", "pin_C", "pin_D", "guide_pins",
                          "spring_pin_arm"})
 """An arm's parts fixed to its planet gear (they never move against it)."""
@@ -46,17 +42,19 @@ APART_MARGIN = 5.0
 """Two parts of the two arms whose discs (``arm_discs``) stay this far apart are not swept, mm."""
 
 
-def arm_discs(parts: dict[str, Part], motion, Rd: float) -> dict[str, tuple[float, float, float]]:
+def arm_discs(parts: dict[str, Part], poses: dict, phases: np.ndarray, Rd: float
+              ) -> dict[str, tuple[float, float, float]]:
     """Per part of arm 1, a disc (x, y, r) in the arm frame (origin B, which translates) that
     holds the part at every phase: about its frame's origin when it turns (a lever about its
     pivot, the cam about B), about its own centre when it does not, grown by how far the
     origin moves (the push rod's stroke), mm.  Sound: from the poses' ranges, not samples of
-    the part between them."""
-    ph = np.arange(0.0, 360.0, STATE_STEP)
-    poses = motion(ph)
+    the part between them.  ``poses``: every part's poses at ``phases`` (n,) deg, a whole turn."""
+    ph = phases
     B = Rd * np.column_stack([np.cos(np.radians(-ph)), np.sin(np.radians(-ph))])
     out = {}
     for q in parts.values():
+        if q.kind == "spring":                # it stretches: no rigid disc holds it, and it is not swept
+            continue
         pose = poses[q.name]
         o = pose.translate[:, :2] - B
         lo, hi = o.min(axis=0), o.max(axis=0)
@@ -79,8 +77,13 @@ def apart(da: tuple[float, float, float], db: tuple[float, float, float], Rd: fl
     return abs(2.0 * Rd - math.hypot(da[0] - db[0], da[1] - db[1])) - da[2] - db[2] > APART_MARGIN
 
 
-def planter_pairs(plug_info: dict, mesh_period: float, arm_parts: dict, discs: dict | None = None,
-           Rd: float = 0.0) -> tuple[PairSpec, ...]:
+def far_apart(discs: dict[str, tuple[float, float, float]], Rd: float) -> frozenset[tuple[str, str]]:
+    """The (arm 1 part, arm 2 part) keys whose discs never come within ``APART_MARGIN`` (``apart``)."""
+    return frozenset((a, b) for a in discs for b in discs if apart(discs[a], discs[b], Rd))
+
+
+def planter_pairs(plug_info: dict, mesh_period: float, arm_parts: dict,
+                  far: frozenset[tuple[str, str]] = frozenset()) -> tuple[PairSpec, ...]:
     """The pairs the planter's sweep checks: the two arms' parts against each other (where their
     discs may meet), each arm's against the train, the meshes, each arm's parts that move against
     each other beside their joints (``WITHIN_ARM``), the funnel's, and the planted plugs'."""
@@ -90,8 +93,7 @@ def planter_pairs(plug_info: dict, mesh_period: float, arm_parts: dict, discs: d
     names2 = [q.name for q in arm_parts[2].values() if q.kind != "spring"]
     for a in names1:
         for b in names2:
-            ka, kb = a.split("/", 1)[1], b.split("/", 1)[1]
-            if discs is None or not apart(discs[ka], discs[kb], Rd):
+            if (a.split("/", 1)[1], b.split("/", 1)[1]) not in far:
                 pairs.append(PairSpec(a, b))
     for k, names in ((1, names1), (2, names2)):
         other = 3 - k

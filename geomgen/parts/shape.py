@@ -161,8 +161,8 @@ def made_primitives(shape: Shape) -> Shape:
 
 
 def _box(q: Primitive) -> tuple[np.ndarray, np.ndarray]:
-    """A primitive's axis-aligned bounds (lo, hi), mm (a placed prism: its frame's translation
-    ignored only when it has none)."""
+    """A primitive's axis-aligned bounds (lo, hi) in the shape's frame, mm (a prism's outline
+    sampled to 0.1 mm and placed by its frame)."""
     if isinstance(q, Rod):
         r = max(q.radius, q.radius_end or 0.0)
         pts = np.array([q.start, q.end], dtype=float)
