@@ -1,4 +1,4 @@
-"""The geomgen command line: generate, check, explore, templates, new.
+"""The geomgen command line: generate, check, explore, serve, templates, new.
 
 Exit status: 0 done and clear; 1 done, interference found (or another check failed, such as a
 spring that cannot hold the roller on the cam); 2 invalid input, nothing written;
@@ -138,6 +138,8 @@ def _parser() -> argparse.ArgumentParser:
     n.add_argument("name", metavar="NAME", help="template name (see 'geomgen templates')")
     from geomgen.explore.command import add_parser
     add_parser(sub)
+    from geomgen.serve import command as serve
+    serve.add_parser(sub)
     return ap
 
 
@@ -159,6 +161,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "explore":
         from geomgen.explore import command
         return command.main(args)
+    if args.command == "serve":
+        from geomgen.serve import command as serve
+        return serve.main(args)
 
     from geomgen.pipeline import run
     from geomgen.timings import Timings

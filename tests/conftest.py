@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -50,3 +51,73 @@ def planter_out(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("gen") / "planter"
     run(TEMPLATES / "planter.toml", out, step_deg=10.0)
     return out
+
+
+CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if CHROMIUM is None:
+        pytest.skip("chromium is not installed (apt-get install chromium)")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=[
+            "--use-gl=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-background-networking",
+            "--disable-component-update", "--disable-sync", "--no-first-run"])
+        yield b
+        b.close()
+
+
+class Server:
+    """A ``geomgen serve`` process on a free port: its base URL, token, folder and process."""
+
+    def __init__(self, params: Path, token: str = "test-token-0123") -> None:
+        import subprocess
+        import sys
+        self.folder, self.token = params.parent, token
+        self.proc = subprocess.Popen([sys.executable, "-m", "geomgen", "serve", str(params), "--port", "0",
+                                      "--token", token, "--no-browser"], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True, cwd=params.parent)
+        assert self.proc.stdout is not None
+        self.first_line = self.proc.stdout.readline().rstrip("\n")
+        if not self.first_line.startswith("serving "):
+            self.proc.kill()
+            raise RuntimeError(f"geomgen serve did not start: {self.first_line!r} {self.proc.stderr.read()}")
+        self.url = self.first_line.split(" ", 1)[1]
+        self.base = self.url.split("/?token=")[0]
+        self.port = int(self.base.rsplit(":", 1)[1])
+
+    def request(self, method: str, path: str, body=None, *, token: str | None = None, raw: bytes | None = None,
+                headers: dict | None = None, timeout: float = 60.0):
+        """(status, parsed JSON or bytes) of one request."""
+        import urllib.error
+        import urllib.request
+        data = raw if raw is not None else (None if body is None else json.dumps(body).encode())
+        h = {"Authorization": f"Bearer {self.token if token is None else token}", "Content-Type": "application/json"}
+        h.update(headers or {})
+        req = urllib.request.Request(self.base + path, data=data, method=method, headers=h)
+        try:
+            with urllib.request.urlopen(req, timeout=timeout) as r:
+                status, content, kind = r.status, r.read(), r.headers.get("content-type", "")
+        except urllib.error.HTTPError as exc:
+            status, content, kind = exc.code, exc.read(), exc.headers.get("content-type", "")
+        return status, (json.loads(content) if "json" in kind else content)
+
+    def stop(self, sig=None) -> int:
+        """Stop it with SIGTERM (or ``sig``); its exit status (it must stop within 5 s)."""
+        import signal
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig or signal.SIGTERM)
+        return self.proc.wait(timeout=5)
+
+
+@pytest.fixture(scope="module")
+def planter_server(tmp_path_factory):
+    """``geomgen serve`` on a copy of the planter template in a folder of its own."""
+    folder = tmp_path_factory.mktemp("serve")
+    params = folder / "planter.toml"
+    params.write_text((TEMPLATES / "planter.toml").read_text(encoding="utf-8"), encoding="utf-8")
+    server = Server(params)
+    yield server
+    assert server.stop() == 0

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import io
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -116,22 +115,6 @@ def test_the_page_holds_the_report_and_the_hooks(pages):
     assert rows[0] == (f"{worst['phase_deg']:g}", worst["a"], worst["b"])
     assert "Three.js Authors" in text or "three.js authors" in text.lower()
     assert "http://" not in text.split("<script", 1)[0] and "https://" not in text.split("<script", 1)[0]
-
-
-CHROMIUM = shutil.which("chromium") or ("/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None)
-
-
-@pytest.fixture(scope="module")
-def browser():
-    if CHROMIUM is None:
-        pytest.skip("chromium is not installed (apt-get install chromium)")
-    sync_api = pytest.importorskip("playwright.sync_api")
-    with sync_api.sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=[
-            "--use-gl=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", "--no-first-run"])
-        yield b
-        b.close()
 
 
 def _canvas(page) -> np.ndarray:

@@ -24,14 +24,14 @@ SCAN_DEG = 0.5
 
 
 def catch(*, exit_xy: tuple[float, float], release_deg: float, omega: float,
-          inlet_at: Callable[[float], tuple[float, float]], inlet_radius: float, plug_radius: float,
+          inlet_at: Callable[[np.ndarray], np.ndarray], inlet_radius: float, plug_radius: float,
           horizon_deg: float = 180.0) -> dict[str, float | bool | None]:
     """Where a plug released at ``release_deg`` crosses the funnel's inlet plane.
 
     Args:
         exit_xy: the tube's exit (x, y) in the machine frame, mm: the plug's centre at release.
         release_deg: the carrier phase at release, deg.  omega: the carrier's speed, rad/s.
-        inlet_at: the inlet's centre (x, y) in the machine frame, mm, at a carrier phase (deg).
+        inlet_at: the inlet's centre (n, 2) (x, y) in the machine frame, mm, at carrier phases (n,), deg.
         inlet_radius, plug_radius: mm.
         horizon_deg: how far past the release the crossing is looked for, deg.
 
@@ -50,10 +50,10 @@ def catch(*, exit_xy: tuple[float, float], release_deg: float, omega: float,
 
     def gap(t: float) -> float:
         """The plug's centre height above the inlet's plane at time t (s) after release, mm."""
-        return y0 - 0.5 * G_MM_S2 * t * t - inlet_at(release_deg + deg_per_s * t)[1]
+        return y0 - 0.5 * G_MM_S2 * t * t - float(inlet_at(np.array([release_deg + deg_per_s * t]))[0, 1])
 
     ts = np.arange(0.0, horizon_deg / deg_per_s, SCAN_DEG / deg_per_s)
-    gaps = np.array([gap(float(t)) for t in ts])
+    gaps = y0 - 0.5 * G_MM_S2 * ts * ts - inlet_at(release_deg + deg_per_s * ts)[:, 1]   # the scan, at once
     if gaps[0] <= 0.0:
         return {"fall_time_s": None, "crossing_phase_deg": None, "offset_mm": None, "margin_mm": None,
                 "caught": False}
@@ -64,7 +64,7 @@ def catch(*, exit_xy: tuple[float, float], release_deg: float, omega: float,
     i = int(below[0])
     t = float(brentq(gap, float(ts[i - 1]), float(ts[i]), xtol=1e-12))
     phase = release_deg + deg_per_s * t
-    offset = abs(x0 - inlet_at(phase)[0])
+    offset = abs(x0 - float(inlet_at(np.array([phase]))[0, 0]))
     margin = inlet_radius - plug_radius - offset
     return {"fall_time_s": t, "crossing_phase_deg": phase % 360.0, "offset_mm": offset, "margin_mm": margin,
             "caught": bool(margin > 0.0)}

@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 
 
 @dataclass(frozen=True)
@@ -105,28 +106,36 @@ def speed_ratio(Rd: float, spacing: float, n_arms: int) -> float:
 
 
 def self_crossing(path: np.ndarray) -> np.ndarray | None:
-    """The point (2,) where a sampled path (n, 2) first crosses itself, or None (no loop)."""
+    """The point (2,) where a sampled path (n, 2) first crosses itself, or None (no loop).
+
+    For each segment i, the first later segment j >= i + 2 it crosses (the first and the last
+    segment do not count as crossing); of those crossings, the lowest.  Shapely's tree finds the
+    segments whose boxes touch; the crossing itself is the half-open test t, u in [0, 1).
+    """
     p = path[:-1]
     d = path[1:] - path[:-1]
     n = len(p)
-    best = None
-    for i in range(n - 2):
-        j = np.arange(i + 2, n)
-        if i == 0:
-            j = j[j != n - 1]
-        r, s = d[i], d[j]
-        den = r[0] * s[:, 1] - r[1] * s[:, 0]
-        qp = p[j] - p[i]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / den
-            u = (qp[:, 0] * r[1] - qp[:, 1] * r[0]) / den
-        ok = (np.abs(den) > 1e-15) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
-        if ok.any():
-            k = int(np.nonzero(ok)[0][0])
-            pt = p[i] + t[k] * r
-            if best is None or pt[1] < best[1]:
-                best = pt
-    return best
+    if n < 3:
+        return None
+    segments = shapely.linestrings(np.stack([path[:-1], path[1:]], axis=1))
+    i, j = shapely.STRtree(segments).query(segments, predicate="intersects")
+    keep = (j >= i + 2) & ~((i == 0) & (j == n - 1))
+    i, j = i[keep], j[keep]
+    r, s = d[i], d[j]
+    den = r[:, 0] * s[:, 1] - r[:, 1] * s[:, 0]
+    qp = p[j] - p[i]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]) / den
+        u = (qp[:, 0] * r[:, 1] - qp[:, 1] * r[:, 0]) / den
+    ok = (np.abs(den) > 1e-15) & (t >= 0) & (t < 1) & (u >= 0) & (u < 1)
+    i, j, t = i[ok], j[ok], t[ok]
+    if len(i) == 0:
+        return None
+    order = np.lexsort((j, i))
+    i, t = i[order], t[order]
+    first = np.r_[True, i[1:] != i[:-1]]             # each segment's first crossing
+    points = p[i[first]] + t[first][:, None] * d[i[first]]
+    return points[int(np.argmin(points[:, 1]))]
 
 
 def loop_height(path: np.ndarray) -> float:

@@ -42,6 +42,15 @@ def jaws(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> tuple[
         raise ParamError(f"the mouth {dk.mouth_below_pivot:g} mm below the lower pivot lies below the tip",
                          key="duckbill.mouth_below_pivot",
                          allowed=f"< {min(g.C[1], g.D[1]) - H[1] - 1.0:.1f} mm")
+    if z[1] - z[0] <= 2.0 * (mf.bend_radius + dk.thickness):
+        raise ParamError(f"a {dk.width:g} mm beak is too narrow to bend its side walls with a {mf.bend_radius:g} mm "
+                         f"radius from {dk.thickness:g} mm sheet", key="duckbill.width",
+                         allowed=f"> {2.0 * (mf.bend_radius + dk.thickness):g} mm")
+    for name, tilt in (("back", g.theta_o1), ("front", g.theta_o2)):
+        if not 0.0 < math.degrees(tilt) < 45.0:
+            raise ParamError(f"the {name} jaw would lean {math.degrees(tilt):.1f} deg from the vertical: the pivots C "
+                             "and D and the closed tip do not make a duckbill", key="arm.L4",
+                             allowed="lengths and pivots that lean each jaw between 0 and 45 deg")
     common = dict(apex=H, top_y=top, gap=dk.joint_gap, z0=z[0], z1=z[1], thickness=dk.thickness,
                   radius=mf.bend_radius, k=mf.k_factor, lug_height=dk.lug_height, hole_d=dk.lug_hole)
     back = Jaw(tilt_deg=math.degrees(g.theta_o1), back=True, **common)     # type: ignore[arg-type]
@@ -110,15 +119,19 @@ def _clear_holes(p: PlanterParams, g: kin.ArmGeometry, jaw: Jaw) -> Jaw:
         return jaw
     x0, x1, y0, y1 = jaw.lug_box()
     m = LUG_EDGE + jaw.hole_d / 2.0
-    xs, ys = np.arange(x0 + m, x1 - m + 1e-9, 0.25), np.arange(y0 + m, y1 - m + 1e-9, 0.25)
-    pts = [(float(x), float(y)) for x in xs for y in ys if room.contains(shapely.Point(x, y))]
+    gx, gy = np.meshgrid(np.arange(x0 + m, x1 - m + 1e-9, 0.25), np.arange(y0 + m, y1 - m + 1e-9, 0.25),
+                         indexing="ij")                     # x outer, y inner
+    inside = shapely.contains_xy(room, gx.ravel(), gy.ravel())
+    pts = np.column_stack([gx.ravel()[inside], gy.ravel()[inside]])
     need = jaw.hole_d + 1.0                 # a 1 mm web between them (their spacers join in one block)
-    best, far = None, need
-    for i, a in enumerate(pts):
-        for b in pts[i + 1:]:
-            d = math.hypot(a[0] - b[0], a[1] - b[1])
-            if d > far + 1e-9:
-                best, far = (a, b), d
+    best = None
+    if len(pts) >= 2:
+        i, j = np.triu_indices(len(pts), k=1)              # every pair once, in order
+        d = np.hypot(pts[i, 0] - pts[j, 0], pts[i, 1] - pts[j, 1])
+        far = float(d.max())
+        if far > need + 1e-9:
+            k = int(np.flatnonzero(d >= far - 1e-9)[0])    # of equally far pairs, the first
+            best = ((float(pts[i[k], 0]), float(pts[i[k], 1])), (float(pts[j[k], 0]), float(pts[j[k], 1])))
     if best is None:
         raise ParamError(f"the front duckbill's lug has no two places for its holes on the front plate clear of pin "
                          f"E's slot (the tapped holes {TAP_WALL:g} mm from it and from the plate's edge, {need:g} mm "
@@ -155,6 +168,10 @@ def funnel(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float]) -> Frus
     f = Frustum((back.apex[0], (z[0] + z[1]) / 2.0), bottom, bottom + fu.height, outlet, fu.inlet_diameter / 2.0,
                 fu.thickness, p.manufacturing.k_factor, 0.0)
     _, _, s_bottom, _ = f.neutral()
+    if math.degrees(fu.seam_tab / s_bottom) >= 90.0:
+        raise ParamError(f"a {fu.seam_tab:g} mm seam tab would span 90 deg or more of the funnel's flat pattern, "
+                         f"whose outlet edge there has a {s_bottom:.2f} mm radius", key="funnel.seam_tab",
+                         allowed=f"< {s_bottom * math.pi / 2.0:.2f} mm")
     return replace(f, tab_deg=math.degrees(fu.seam_tab / s_bottom))
 
 
@@ -177,10 +194,9 @@ def catch_metrics(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], 
     f = funnel(p, g, z)
     local = np.array([f.centre[0], f.y_top, f.centre[1], 1.0])
 
-    def inlet_at(phase: float) -> tuple[float, float]:
-        m = motion(np.array([phase]))["arm1/funnel"].matrices()[0]
-        x, y, _, _ = m @ local
-        return float(x), float(y)
+    def inlet_at(phases: np.ndarray) -> np.ndarray:
+        m = motion(np.asarray(phases, dtype=float))["arm1/funnel"].matrices()     # (n, 4, 4)
+        return (m @ local)[:, :2]
 
     feed = p.feeding
     fu = catch(exit_xy=(feed.exit[0], feed.exit[1]), release_deg=feed.release_phase, omega=omega, inlet_at=inlet_at,

@@ -28,6 +28,7 @@ from geomgen.joints.hardware import shaft
 from geomgen.mechanisms.linkage_joints import pickup_joints, pickup_stacks
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
+from geomgen.mechanisms.traces import pickup_traces
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
 from geomgen.parts.shape import Box, Prism, Shape, transformed, translated
@@ -443,4 +444,4 @@ def _plots(a: Assembly, p: PickupParams, tol: float) -> list[Plot]:
              lambda path: plot_pickup_path(a, p, path))]
 
 
-MECHANISM = register(Mechanism("pickup", PickupParams, build, _plots))
+MECHANISM = register(Mechanism("pickup", PickupParams, build, _plots, traces=pickup_traces))

@@ -32,6 +32,7 @@ from geomgen.mechanisms.planter_pairs import APART_MARGIN, arm_discs, far_apart,
 from geomgen.mechanisms.duckbill import FRONT_PLATE_R, beak_data, catch_metrics, funnel_part, jaw_parts, jaws
 from geomgen.mechanisms.spring import part_materials, spring_design, spring_failures, with_spring
 from geomgen.mechanisms.registry import Mechanism, Plot, register
+from geomgen.mechanisms.traces import planter_traces
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
 from geomgen.parts.shape import translated
@@ -637,6 +638,23 @@ def finish_metrics(metrics: dict, results: list) -> dict:
     return metrics
 
 
+def unswept_metrics(metrics: dict) -> tuple[dict, list[str]]:
+    """Goal 6 before the sweep: unknown until the sweep shows the two arms' duckbills clear.
+
+    Returns:
+        (a copy of ``metrics`` with goal 6's ``met`` and ``arms_duckbills_clear`` None, their key paths).
+    """
+    metrics = copy.deepcopy(metrics)
+    pending = []
+    for i, row in enumerate(metrics["spacings"]):
+        goal = row["goals"]["6_duckbills_longer_than_plug"]
+        goal["met"] = goal["arms_duckbills_clear"] = None
+        goal["note"] = "and the two arms' duckbills never touch: known after the interference check"
+        pending += [f"spacings.{i}.goals.6_duckbills_longer_than_plug.{k}" for k in ("met", "arms_duckbills_clear",
+                                                                                     "note")]
+    return metrics, pending
+
+
 def _after_sweep(assembly: Assembly, results: list) -> Assembly:
     return replace(assembly, metrics=finish_metrics(assembly.metrics, results))
 
@@ -648,4 +666,5 @@ def _plots(a: Assembly, p: PlanterParams, tol: float) -> list[Plot]:
             ("cam.png", "Cam law, pressure angle and profile", lambda path: plot_cam(a, path))]
 
 
-MECHANISM = register(Mechanism("planter", PlanterParams, build, _plots, _after_sweep))
+MECHANISM = register(Mechanism("planter", PlanterParams, build, _plots, _after_sweep, traces=planter_traces,
+                               unswept=unswept_metrics))

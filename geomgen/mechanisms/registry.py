@@ -40,6 +40,10 @@ class Mechanism:
         plots: (assembly, params, chordal tolerance mm) -> its own plots for the report.
         after_sweep: (assembly, sweep results) -> the assembly with metrics that need the
             sweep (a new object; nothing is changed in place), or None.
+        traces: (assembly, params) -> the 2D paths and outlines the design page draws
+            (``geomgen.mechanisms.traces``), or None.
+        unswept: metrics -> (a copy with every figure that ``after_sweep`` completes set to
+            None, the key paths of those figures): what is known before the sweep.
     """
 
     name: str
@@ -47,6 +51,8 @@ class Mechanism:
     build: Callable[[Any], Assembly]
     plots: Callable[[Assembly, Any, float], list[Plot]] = _no_plots
     after_sweep: Callable[[Assembly, list[PairResult]], Assembly] | None = None
+    traces: Callable[[Assembly, Any], dict] | None = None
+    unswept: Callable[[dict], tuple[dict, list[str]]] | None = None
 
 
 _REGISTRY: dict[str, Mechanism] = {}

@@ -24,6 +24,7 @@ from geomgen.kinematics import seedmeter as kin
 from geomgen.mechanisms.linkage_joints import seedmeter_joints, seedmeter_shafts
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms.registry import Mechanism, Plot, register
+from geomgen.mechanisms.traces import seedmeter_traces
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
 from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
@@ -524,4 +525,4 @@ def _plots(a: Assembly, p: SeedMeterParams, tol: float) -> list[Plot]:
              lambda path: plot_seedmeter_paths(a, p, path))]
 
 
-MECHANISM = register(Mechanism("seedmeter", SeedMeterParams, build, _plots))
+MECHANISM = register(Mechanism("seedmeter", SeedMeterParams, build, _plots, traces=seedmeter_traces))

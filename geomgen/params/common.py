@@ -32,6 +32,9 @@ SmallLength = Annotated[float, Field(ge=0.0, le=100.0)]
 """A clearance, wall or offset in mm, 0 <= value <= 100."""
 
 Angle = Annotated[float, Field(ge=-360.0, le=360.0)]
+
+Coordinate = Annotated[float, Field(ge=-10_000.0, le=10_000.0)]
+"""A coordinate or signed figure, mm (or its own unit): finite, within 10 m either way."""
 """An angle in degrees, -360 <= value <= 360."""
 
 

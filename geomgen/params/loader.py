@@ -53,6 +53,18 @@ def parse_params(text: str, name: str = "<string>") -> Params:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParamError(f"not valid TOML: {exc}", file=name) from None
+    return validate_data(data, name)
+
+
+def validate_data(data: dict[str, Any], name: str = "<data>") -> Params:
+    """Validate a parameter file's tables already read (TOML's tables, or the same as JSON);
+    ``name`` is used in error messages.
+
+    Raises:
+        ParamError: as ``load_params``.
+    """
+    if not isinstance(data, dict):
+        raise ParamError("the parameters must be a table of tables", file=name)
     mech = data.get("mechanism")
     known = schemas()
     if not isinstance(mech, str) or mech not in known:
@@ -72,10 +84,33 @@ def _explain(exc: ValidationError, schema: type[BaseModel], data: dict[str, Any]
     errors = exc.errors()
     # A typo shows up as an unknown key and a missing one: name the typo first.
     err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
+    return _explain_error(err, len(errors) - 1, schema, name)
+
+
+def validation_errors(data: dict[str, Any], name: str = "<data>") -> list[ParamError]:
+    """Every problem of a parameter set's tables, one ``ParamError`` per key (none when valid):
+    what ``validate_data`` raises first, and the rest after it."""
+    try:
+        validate_data(data, name)
+    except ParamError as first:
+        mech = data.get("mechanism") if isinstance(data, dict) else None
+        schema = schemas().get(mech) if isinstance(mech, str) else None
+        if schema is None:
+            return [first]
+        try:
+            schema.model_validate(data)
+        except ValidationError as exc:
+            errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
+            return [_explain_error(e, 0, schema, name) for e in errors]
+        return [first]
+    return []
+
+
+def _explain_error(err: Any, extra: int, schema: type[BaseModel], name: str) -> ParamError:
+    """One pydantic error as a ParamError; ``extra`` more problems are said to follow it."""
     loc = [str(p) for p in err["loc"]]
     key = ".".join(loc)
     kind = err["type"]
-    extra = len(errors) - 1
     more = f"; {extra} more problem{'s' if extra > 1 else ''} after this one" if extra else ""
     if kind == "extra_forbidden":
         known = _field_names(schema, loc[:-1])
@@ -144,7 +179,8 @@ def _allowed(schema: type[BaseModel], loc: list[str]) -> str | None:
     if get_origin(ann) is tuple:                    # [x, y, z]: each element's own bounds
         elements = get_args(ann)
         metadata = [m for extra in get_args(elements[0])[1:] for m in getattr(extra, "metadata", [extra])]
-        text = f"{len(elements)} numbers, each " + " and ".join(_bounds(metadata))
+        bounds = _bounds(metadata)
+        text = f"{len(elements)} numbers" + (", each " + " and ".join(bounds) if bounds else "")
         return text + (f"; {info.description}" if info.description else "")
     bounds = _bounds(info.metadata)
     kind = ann.__name__ if isinstance(ann, type) else str(ann).replace("typing.", "")

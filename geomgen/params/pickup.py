@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
+from geomgen.params.common import Coordinate, Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 
 
 class Linkage(Table):
@@ -32,8 +32,8 @@ class PublishedAngles(Table):
     phi1: float = Field(ge=-360.0, le=360.0, description="crank angle upright, deg")
     psi0: float = Field(ge=-360.0, le=360.0, description="follower angle at pick-up, deg")
     psi1: float = Field(ge=-360.0, le=360.0, description="follower angle upright, deg")
-    dx_E: float = Field(description="published horizontal trajectory spacing, mm")
-    dy_E: float = Field(description="published trajectory height, mm")
+    dx_E: Coordinate = Field(description="published horizontal trajectory spacing, mm")
+    dy_E: Coordinate = Field(description="published trajectory height, mm")
 
 
 class Effector(Table):
@@ -42,14 +42,14 @@ class Effector(Table):
     plate_length: Length = Field(description="clamp plate length, mm")
     plate_thickness: Length = Field(description="clamp plate thickness, mm")
     pad: SmallLength = Field(description="soft pad thickness, mm")
-    open_gap: tuple[float, float] = Field(description="cylinder open gap range, mm")
-    closed_gap: tuple[float, float] = Field(description="cylinder closed gap range, mm")
+    open_gap: tuple[Coordinate, Coordinate] = Field(description="cylinder open gap range, mm")
+    closed_gap: tuple[Coordinate, Coordinate] = Field(description="cylinder closed gap range, mm")
     bore: Length = Field(description="finger cylinder bore, mm")
     clamp_force: float = Field(gt=0.0, le=10_000.0, description="theoretical clamp force at supply pressure, N")
     supply_pressure: float = Field(gt=0.0, le=2.0, description="supply pressure, MPa")
     drop_stroke: Length = Field(description="cylinder II stroke, mm")
     plate_width: Length = Field(30.0, description="clamp plate width across the row, mm")
-    body: tuple[float, float, float] = Field((60.0, 40.0, 26.0),
+    body: tuple[Coordinate, Coordinate, Coordinate] = Field((60.0, 40.0, 26.0),
                                              description="finger cylinder envelope: across the jaws, along the arm, "
                                                          "across the row, mm")
     fit_clearance: SmallLength = Field(0.1, description="added to each pin bore diameter, mm")

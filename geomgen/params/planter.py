@@ -6,7 +6,8 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import HardwareSettings, Length, ManufacturingSettings, OutputSettings, SmallLength, Table
+from geomgen.params.common import (Coordinate, HardwareSettings, Length, ManufacturingSettings, OutputSettings,
+                                   SmallLength, Table)
 from geomgen.params.gears import RackSettings
 
 
@@ -19,8 +20,8 @@ class Arm(Table):
     L4: Length = Field(description="back duckbill, pivot C to tip Q, mm")
     alpha: float = Field(gt=0.0, lt=180.0, description="initial angle of CF to the horizontal, deg")
     beta: float = Field(gt=-90.0, lt=90.0, description="initial angle of CE to the horizontal, deg")
-    C: tuple[float, float] = Field(description="back duckbill pivot C in the arm frame, mm")
-    D: tuple[float, float] = Field(description="front duckbill pivot D in the arm frame, mm")
+    C: tuple[Coordinate, Coordinate] = Field(description="back duckbill pivot C in the arm frame, mm")
+    D: tuple[Coordinate, Coordinate] = Field(description="front duckbill pivot D in the arm frame, mm")
 
 
 class PlanterGears(RackSettings):
@@ -96,7 +97,7 @@ class Funnel(Table):
 class Feeding(Table):
     """The feeding tube, fixed to the machine, that drops a plug into each funnel."""
 
-    exit: tuple[float, float] = Field(description="the tube's exit (x, y) in the machine frame, mm "
+    exit: tuple[Coordinate, Coordinate] = Field(description="the tube's exit (x, y) in the machine frame, mm "
                                                   "(origin at the sun gear A, x forward, y up)")
     release_phase: float = Field(ge=0.0, lt=360.0, description="carrier phase at which a plug leaves the tube "
                                                               "for arm 1, deg (arm 2: half a turn later)")

@@ -6,7 +6,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from geomgen.params.common import Length, ManufacturingSettings, OutputSettings, SmallLength, Table
+from geomgen.params.common import Coordinate, Length, ManufacturingSettings, OutputSettings, SmallLength, Table
 from geomgen.params.gears import RackSettings
 
 
@@ -92,7 +92,7 @@ class Operation(Table):
     """Operating point."""
 
     n: float = Field(gt=0.0, le=600.0, description="carrier speed, r/min")
-    n_range: tuple[float, float] = Field(description="tested carrier speed range, r/min")
+    n_range: tuple[Coordinate, Coordinate] = Field(description="tested carrier speed range, r/min")
     H: Length = Field(description="plant spacing, mm")
     release_height_max: Length = Field(description="recommended largest release height, mm")
 
@@ -100,9 +100,9 @@ class Operation(Table):
 class Seed(Table):
     """Seed properties (spinach, 'Molü Xianfeng')."""
 
-    size: tuple[float, float, float] = Field(description="mean triaxial size, mm")
+    size: tuple[Coordinate, Coordinate, Coordinate] = Field(description="mean triaxial size, mm")
     B: Length = Field(description="geometric mean width, mm")
-    hole_ratio: tuple[float, float] = Field(description="suction hole / seed width ratio range")
+    hole_ratio: tuple[Coordinate, Coordinate] = Field(description="suction hole / seed width ratio range")
     thousand_seed_mass: float = Field(gt=0.0, le=10_000.0, description="thousand-seed mass, g")
 
 

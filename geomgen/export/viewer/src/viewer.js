@@ -16,7 +16,8 @@ export function start(opts) {
   const slider = document.getElementById("phase");
   const value = document.getElementById("phase-value");
   const play = document.getElementById("play");
-  const cycle = opts.cycleDeg, period = opts.periodS;
+  const cycle = opts.cycleDeg;
+  let period = opts.periodS;
   const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   host.appendChild(renderer.domElement);
@@ -31,6 +32,7 @@ export function start(opts) {
   let mixer = null, action = null, playing = false, phase = 0, last = null, dirty = true;
   controls.addEventListener("change", () => { dirty = true; });
   const parts = new Map();
+  let root = null, framed = false;
 
   function resize() {
     const w = host.clientWidth, h = host.clientHeight;
@@ -60,8 +62,39 @@ export function start(opts) {
     dirty = true;
   }
 
-  new GLTFLoader().parse(bytesOf(opts.glb), "", (gltf) => {
-    const root = gltf.scene;
+  // each part's colour as loaded, so that paint() can be undone
+  function paint(names, hex) {
+    for (const [name, mesh] of parts) {
+      if (mesh.userData.color === undefined) mesh.userData.color = mesh.material.color.getHex();
+      mesh.material.color.setHex(names.includes(name) ? hex : mesh.userData.color);
+    }
+    dirty = true;
+  }
+
+  function clear() {
+    if (!root) return;
+    scene.remove(root);
+    root.traverse((o) => {
+      if (o.isMesh) { o.geometry.dispose(); o.material.dispose(); }
+    });
+    parts.clear();
+    root = null;
+    mixer = null;
+    action = null;
+  }
+
+  // load a GLB (ArrayBuffer, or base64 text) in place of the one shown; the view is framed on
+  // the first, and kept for the next ones
+  function load(glb, done) {
+    new GLTFLoader().parse(typeof glb === "string" ? bytesOf(glb) : glb, "", (gltf) => {
+      clear();
+      shown(gltf);
+      if (done) done();
+    }, (err) => { console.error("geomgen viewer: " + err); });
+  }
+
+  function shown(gltf) {
+    root = gltf.scene;
     root.traverse((o) => {
       if (o.isMesh) {
         o.material = o.material.clone();
@@ -74,8 +107,13 @@ export function start(opts) {
       action = mixer.clipAction(gltf.animations[0]);
       action.play();
       action.paused = true;
+      period = gltf.animations[0].duration || period;     // one cycle, as the GLB was written
     }
-    setPhase(0);
+    setPhase(phase);
+    dirty = true;
+    host.dataset.ready = "true";
+    if (framed) return;
+    framed = true;
     const box = new THREE.Box3().setFromObject(root);
     const size = box.getSize(new THREE.Vector3()).length();
     const centre = box.getCenter(new THREE.Vector3());
@@ -85,9 +123,8 @@ export function start(opts) {
     camera.far = size * 20;
     camera.updateProjectionMatrix();
     controls.update();
-    dirty = true;
-    host.dataset.ready = "true";
-  }, (err) => { console.error("geomgen viewer: " + err); });
+  }
+  if (opts.glb) load(opts.glb);
 
   slider.addEventListener("input", () => { playing = false; play.textContent = "Play"; setPhase(+slider.value); });
   play.addEventListener("click", () => {
@@ -119,5 +156,5 @@ export function start(opts) {
       dirty = false;
     }
   });
-  return { setPhase, highlight };
+  return { setPhase, highlight, paint, load };
 }

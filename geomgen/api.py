@@ -1,0 +1,143 @@
+"""geomgen's public Python API: what the command line and ``geomgen serve`` both call.
+
+    >>> from geomgen import api
+    >>> params = api.load("templates/planter.toml")
+    >>> result = api.evaluate(params)             # no sweep: metrics, derived, paths, warnings
+    >>> report = api.check("templates/planter.toml", "out/planter")     # report.json's content
+
+``evaluate`` is fast (a few tenths of a second) and writes nothing; ``check`` and ``generate``
+are ``geomgen check`` and ``geomgen generate``.  Every function raises ``ParamError`` for bad
+input, naming the file, the key and the allowed range.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from geomgen.params import ParamError, Params, load_params, validate_data
+from geomgen.params.loader import validation_errors
+
+__all__ = ["ParamError", "Params", "check", "evaluate", "generate", "load", "model_glb", "parse", "problems"]
+
+PATH_DECIMALS = 3
+"""Decimals (mm) of the path and outline points ``evaluate`` returns."""
+
+
+def load(path: str | Path) -> Params:
+    """The validated parameters of a TOML file.
+
+    Raises:
+        ParamError: the file cannot be read or a value is refused.
+    """
+    return load_params(path)
+
+
+def parse(data: dict[str, Any], *, name: str = "<parameters>") -> Params:
+    """The validated parameters of a parameter file's tables as data (TOML's tables as JSON).
+
+    Raises:
+        ParamError: the first refused value, with ``name`` as the file.
+    """
+    return validate_data(data, name)
+
+
+def problems(data: Any, *, name: str = "<parameters>") -> list[ParamError]:
+    """Every refused value of ``data``, one error per key; empty when ``parse`` accepts it."""
+    if not isinstance(data, dict):
+        return [ParamError("the parameters must be a table of tables", file=name)]
+    return validation_errors(data, name)
+
+
+def _points(xy: np.ndarray) -> list[list[float]]:
+    return np.round(np.asarray(xy, dtype=float), PATH_DECIMALS).tolist()
+
+
+def _json(data: Any) -> Any:
+    """``data`` as plain JSON values (as report.json holds them)."""
+    return json.loads(json.dumps(data, allow_nan=False))
+
+
+def evaluate(params: Params) -> dict[str, Any]:
+    """The mechanism's figures without the interference sweep, writing nothing.
+
+    Returns:
+        ``metrics`` and ``derived`` as report.json gives them, except the figures that need the
+        sweep: their key paths are in ``pending`` and their values are placeholders (None, or a
+        note saying so); ``paths`` and ``outlines``
+        (``name -> [[x, y], ...]``, mm, machine frame: what the design page draws, see
+        ``geomgen.mechanisms.traces``); ``warnings`` and ``failures`` known before the sweep;
+        ``mechanism`` and ``cycle_deg``.
+
+    Raises:
+        ParamError: the parameters do not make a working mechanism (``GeometryError``).
+    """
+    from geomgen.export.report import report_data
+    from geomgen.mechanisms import registry
+    from geomgen.pipeline import build
+    assembly = build(params)
+    mech = registry.get(assembly.mechanism)
+    data = report_data(assembly, {}, "", [], interference={})
+    metrics, pending = mech.unswept(data["metrics"]) if mech.unswept else (data["metrics"], [])
+    traces = mech.traces(assembly, params) if mech.traces else {"paths": {}, "outlines": {}}
+    return _json({
+        "mechanism": assembly.mechanism, "cycle_deg": float(assembly.cycle_deg),
+        "metrics": metrics, "derived": data["derived"], "pending": pending,
+        "paths": {k: _points(v) for k, v in traces["paths"].items()},
+        "outlines": {k: _points(v) for k, v in traces["outlines"].items()},
+        "warnings": data["warnings"], "failures": data["failures"],
+    })
+
+
+def model_glb(params: Params, *, frames: int = 181) -> bytes:
+    """The assembly as report.html shows it: a GLB animated over one cycle in ``frames`` steps
+    (no sweep, so no part is coloured as colliding).
+
+    Raises:
+        ParamError: the parameters do not make a working mechanism.
+    """
+    from geomgen.export.gltf import glb_bytes
+    from geomgen.mechanisms.assembly import part_windows
+    from geomgen.pipeline import build
+    assembly = build(params)
+    return glb_bytes(assembly, phases_deg=np.linspace(0.0, assembly.cycle_deg, frames),
+                     period_s=float(assembly.metrics.get("cycle_period_s", 1.0)), windows=part_windows(assembly))
+
+
+def check(path: str | Path, out_dir: str | Path | None = None, *, progress: Callable[[str], None] | None = None,
+          workers: int | None = None, force: bool = False) -> dict[str, Any]:
+    """``geomgen check``: the certified sweep and every check, writing report.json, report.md and
+    report.html into ``out_dir`` (default ``out/<file stem>``).
+
+    Returns:
+        report.json's content.
+
+    Raises:
+        ParamError: bad input, nothing written.  WriteError: the folder cannot be written.
+    """
+    from geomgen.pipeline import run
+    kwargs: dict[str, Any] = {"progress": progress} if progress is not None else {}
+    result = run(Path(path), None if out_dir is None else Path(out_dir), report_only=True, workers=workers,
+                 force=force, **kwargs)
+    return result.report
+
+
+def generate(path: str | Path, out_dir: str | Path | None = None, *, formats: tuple[str, ...] | None = None,
+             progress: Callable[[str], None] | None = None, workers: int | None = None,
+             force: bool = False) -> dict[str, Any]:
+    """``geomgen generate``: every file (``formats`` of stl, dxf, usd, step; default all) and the report.
+
+    Returns:
+        report.json's content.
+
+    Raises:
+        ParamError: bad input, nothing written.  WriteError: the folder cannot be written.
+    """
+    from geomgen.pipeline import FORMATS, run
+    kwargs: dict[str, Any] = {"progress": progress} if progress is not None else {}
+    result = run(Path(path), None if out_dir is None else Path(out_dir), formats=formats or FORMATS,
+                 workers=workers, force=force, **kwargs)
+    return result.report

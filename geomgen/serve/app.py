@@ -1,0 +1,227 @@
+"""``geomgen serve``'s web app (Starlette): the design page and its JSON API.
+
+Every ``/api/`` request carries ``Authorization: Bearer TOKEN`` (else 401); the page itself is
+``/?token=TOKEN``.  Bodies are at most ``MAX_BODY`` bytes (413), the Host must be the one served
+(421, against DNS rebinding), and nothing is read or written outside the served file's folder:
+save takes a plain file name and writes it there.
+
+    GET  /api/form        the form: every key with its value, unit, range and comment
+    POST /api/evaluate    {"params"} -> {"metrics", "derived", "paths", "outlines", "warnings", ...}
+    POST /api/model       {"params"} -> the assembly's animated GLB (model/gltf-binary)
+    POST /api/check       {"params"} -> 202 {"job"}: the certified check in a worker process
+    GET  /api/jobs/ID     {"state", "progress", "report"}; DELETE cancels it
+    POST /api/save        {"name", "params", "overwrite"?} -> {"path", "changed"}
+
+A bad value is 422 with ``{"errors": [{"key", "message"}]}``, the command line's own message.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import hmac
+import json
+import math
+import re
+from contextlib import asynccontextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, AsyncIterator
+
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import FileResponse, JSONResponse, Response
+from starlette.routing import Route
+
+from geomgen.serve.evaluator import Evaluator, GaveUp, evaluate_task, model_task
+from geomgen.serve.jobs import Jobs
+from geomgen.serve.served import Served, SaveError
+
+MAX_BODY = 1_000_000
+"""Largest request body, bytes."""
+STATIC = Path(__file__).resolve().parent / "static"
+VIEWER = Path(__file__).resolve().parent.parent / "export" / "viewer"
+FILES = {"app.js": (STATIC / "app.js", "text/javascript"), "app.css": (STATIC / "app.css", "text/css"),
+         "viewer.min.js": (VIEWER / "viewer.min.js", "text/javascript"),
+         "LICENSE-three.txt": (VIEWER / "LICENSE-three.txt", "text/plain")}
+"""The only files served, all from the package (no request names a path)."""
+_CLIENT = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+
+
+class BadRequest(Exception):
+    """A request refused before its parameters are read: (status, message)."""
+
+    def __init__(self, status: int, message: str) -> None:
+        super().__init__(message)
+        self.status, self.message = status, message
+
+
+@dataclass
+class Settings:
+    """What one server serves, and its limits."""
+
+    served: Served
+    token: str
+    hosts: set[str]
+    evaluate_workers: int = 2
+    check_limit: int = 2
+    evaluate_limit_s: float = 10.0
+    state: dict[str, Any] = field(default_factory=dict)
+
+
+def _errors(status: int, message: str, key: str = "") -> JSONResponse:
+    return JSONResponse({"errors": [{"key": key, "message": message}]}, status_code=status)
+
+
+def _finite(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise BadRequest(400, f"the number {text[:40]} is out of range")
+    return value
+
+
+def _constant(text: str) -> float:
+    raise BadRequest(400, f"{text} is not a number JSON allows")
+
+
+async def _body(request: Request) -> dict[str, Any]:
+    """The request's JSON object, at most ``MAX_BODY`` bytes.
+
+    Raises:
+        BadRequest: too large (413), not JSON or not an object (400).
+    """
+    length = request.headers.get("content-length")
+    if length is not None and (not length.isdigit() or int(length) > MAX_BODY):
+        raise BadRequest(413, f"the request body is over {MAX_BODY} bytes")
+    chunks, size = [], 0
+    async for chunk in request.stream():
+        size += len(chunk)
+        if size > MAX_BODY:
+            raise BadRequest(413, f"the request body is over {MAX_BODY} bytes")
+        chunks.append(chunk)
+    try:
+        data = json.loads(b"".join(chunks).decode("utf-8"), parse_float=_finite, parse_constant=_constant)
+    except (UnicodeDecodeError, ValueError, RecursionError) as exc:
+        raise BadRequest(400, f"the body is not JSON: {str(exc)[:200]}") from None
+    if not isinstance(data, dict):
+        raise BadRequest(400, "the body must be a JSON object")
+    return data
+
+
+def _params(body: dict[str, Any], served: Served) -> dict[str, Any]:
+    """The body's ``params``, checked; raises ``BadRequest`` (422) naming each refused key."""
+    params = body.get("params")
+    if not isinstance(params, dict):
+        raise BadRequest(422, "the body needs \"params\": the parameter file's tables as a JSON object")
+    problems = served.problems(params)
+    if problems:
+        raise _Invalid([{"key": p.key or "", "message": str(p)} for p in problems])
+    return params
+
+
+class _Invalid(Exception):
+    def __init__(self, errors: list[dict[str, str]]) -> None:
+        super().__init__(errors[0]["message"] if errors else "invalid")
+        self.errors = errors
+
+
+def _client(request: Request) -> str:
+    named = request.headers.get("x-geomgen-client", "")
+    return named if _CLIENT.match(named) else (request.client.host if request.client else "?")
+
+
+def create_app(settings: Settings) -> Starlette:
+    """The app serving ``settings.served``; its worker processes start and stop with it."""
+    served, token = settings.served, settings.token
+
+    def authorised(request: Request) -> bool:
+        given = request.headers.get("authorization", "")
+        return hmac.compare_digest(given.encode(), f"Bearer {token}".encode())
+
+    def guard(handler: Any) -> Any:
+        async def wrapped(request: Request) -> Response:
+            if settings.hosts and request.headers.get("host", "") not in settings.hosts:
+                return _errors(421, "this server answers only to the address it printed")
+            if not authorised(request):
+                return _errors(401, "missing or wrong token: send Authorization: Bearer TOKEN")
+            try:
+                return await handler(request)
+            except BadRequest as exc:
+                return _errors(exc.status, exc.message)
+            except _Invalid as exc:
+                return JSONResponse({"errors": exc.errors}, status_code=422)
+            except GaveUp as exc:
+                return _errors(504, str(exc))
+            except SaveError as exc:
+                return _errors(exc.status, str(exc), exc.key)
+        return wrapped
+
+    async def index(request: Request) -> Response:
+        if settings.hosts and request.headers.get("host", "") not in settings.hosts:
+            return _errors(421, "this server answers only to the address it printed")
+        if not hmac.compare_digest(request.query_params.get("token", "").encode(), token.encode()):
+            return Response("geomgen serve: open the address it printed, with its ?token=", status_code=401,
+                            media_type="text/plain")
+        return FileResponse(STATIC / "index.html", media_type="text/html",
+                            headers={"Cache-Control": "no-store", "Referrer-Policy": "no-referrer"})
+
+    async def static(request: Request) -> Response:
+        found = FILES.get(request.path_params["name"])
+        if found is None:
+            return Response("not found", status_code=404, media_type="text/plain")
+        return FileResponse(found[0], media_type=found[1])
+
+    async def form(request: Request) -> Response:
+        return JSONResponse(served.form())
+
+    async def evaluate(request: Request) -> Response:
+        params = _params(await _body(request), served)
+        status, value = await settings.state["evaluator"].run(evaluate_task, params)
+        if status == "ok":
+            return JSONResponse(value)
+        return JSONResponse({"errors": value}, status_code=422 if status == "invalid" else 500)
+
+    async def model(request: Request) -> Response:
+        params = _params(await _body(request), served)
+        status, value = await settings.state["evaluator"].run(model_task, params)
+        if status == "ok":
+            return Response(value, media_type="model/gltf-binary")
+        return JSONResponse({"errors": value}, status_code=422 if status == "invalid" else 500)
+
+    async def check(request: Request) -> Response:
+        params = _params(await _body(request), served)
+        text = served.text_with(params)
+        job = settings.state["jobs"].start(_client(request), text, served.path.name)
+        if job is None:
+            return _errors(429, f"{settings.check_limit} checks are running already; try again when one ends")
+        return JSONResponse({"job": job.id}, status_code=202)
+
+    async def job(request: Request) -> Response:
+        found = settings.state["jobs"].get(request.path_params["job"])
+        if found is None:
+            return _errors(404, "no such job")
+        if request.method == "DELETE":
+            found.cancel()
+        return JSONResponse(found.view())
+
+    async def save(request: Request) -> Response:
+        body = await _body(request)
+        params = _params(body, served)
+        return JSONResponse(served.save(body.get("name"), params, overwrite=body.get("overwrite") is True))
+
+    @asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        evaluator = Evaluator(settings.evaluate_workers, settings.evaluate_limit_s)
+        settings.state.update(evaluator=evaluator, jobs=Jobs(settings.check_limit))
+        await asyncio.get_running_loop().run_in_executor(None, evaluator.warm)
+        try:
+            yield
+        finally:
+            settings.state["jobs"].stop_all()
+            evaluator.close()
+
+    routes = [Route("/", index), Route("/static/{name}", static),
+              Route("/api/form", guard(form)), Route("/api/evaluate", guard(evaluate), methods=["POST"]),
+              Route("/api/model", guard(model), methods=["POST"]), Route("/api/check", guard(check), methods=["POST"]),
+              Route("/api/jobs/{job}", guard(job), methods=["GET", "DELETE"]),
+              Route("/api/save", guard(save), methods=["POST"])]
+    return Starlette(routes=routes, lifespan=lifespan)
