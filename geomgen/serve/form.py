@@ -2,8 +2,9 @@
 
 Every leaf of the resolved parameters (the file's values with the schema's defaults) is one
 field: its key path (``arm.L4``), its kind (``number``, ``integer``, ``text``, ``choice``,
-``bool``, ``numbers`` for a list or tuple of numbers), its value, its unit and its allowed range
-in the command line's own words, and the template's comment on its line.
+``bool``, ``numbers`` for a list or tuple of numbers), its value, its unit, its allowed range
+in the command line's own words (``allowed``, and ``range`` without the description), its
+description, and the template's comment on its line.
 """
 
 from __future__ import annotations
@@ -55,9 +56,11 @@ def _field(schema: type[BaseModel], loc: list[str], value: Any, comments: dict[s
     info = _field_info(schema, loc)
     kind, choices = _kind(info.annotation) if info is not None else ("text", [])
     key = ".".join(loc)
-    out: Field = {"key": key, "kind": kind, "value": value, "unit": unit_of(info.description if info else None),
-                  "allowed": (_allowed(schema, loc) if info is not None else None) or "",
-                  "description": (info.description if info else "") or "", "comment": comments.get(key, ""),
+    description = (info.description if info else "") or ""
+    allowed = (_allowed(schema, loc) if info is not None else None) or ""
+    out: Field = {"key": key, "kind": kind, "value": value, "unit": unit_of(description), "allowed": allowed,
+                  "range": allowed.removesuffix(f"; {description}"), "description": description,
+                  "comment": comments.get(key, ""),
                   "optional": info is not None and not info.is_required() and info.default is None}
     if choices:
         out["choices"] = choices

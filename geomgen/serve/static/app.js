@@ -21,8 +21,10 @@
     return fetch(path, opts);
   }
 
+  const SVG = "http://www.w3.org/2000/svg";
+
   function el(tag, attrs, text) {
-    const e = document.createElement(tag);
+    const e = tag === "path" ? document.createElementNS(SVG, tag) : document.createElement(tag);
     for (const [k, v] of Object.entries(attrs || {})) e.setAttribute(k, v);
     if (text !== undefined) e.textContent = text;
     return e;
@@ -61,7 +63,7 @@
         row.appendChild(el("label", { for: "field-" + f.key }, f.key.slice(g.table.length + 1)));
         row.appendChild(input(f));
         row.appendChild(el("span", { class: "unit" }, f.unit));
-        row.appendChild(el("span", { class: "note" }, (f.comment || f.description) + (f.allowed ? " | allowed: " + f.allowed : "")));
+        row.appendChild(el("span", { class: "note" }, (f.comment || f.description) + (f.range ? " | allowed: " + f.range : "")));
         row.appendChild(el("span", { class: "error", "data-error-for": f.key }));
         fs.appendChild(row);
       }

@@ -1,0 +1,157 @@
+"""``geomgen serve``'s page in Debian's Chromium (Playwright), on the planter: edits redraw the
+paths, bad values show at their field, Check fills the interference table, two registered
+combinations are listed and overlaid, and Save writes a file ``geomgen check`` accepts; with no
+console error and no request leaving the machine.  Skipped without chromium."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tomllib
+
+import pytest
+
+RESOURCE_422 = "Failed to load resource: the server responded with a status of 422"
+
+
+class Watch:
+    """A page's console errors, uncaught exceptions and every URL it requested."""
+
+    def __init__(self, page) -> None:
+        self.errors: list[str] = []
+        self.urls: list[str] = []
+        page.on("console", lambda m: self.errors.append(m.text) if m.type == "error" else None)
+        page.on("pageerror", lambda e: self.errors.append(f"uncaught: {e}"))
+        page.on("request", lambda r: self.urls.append(r.url))
+
+    def assert_clean(self, base: str, *, allow_422: bool = False) -> None:
+        errors = [e for e in self.errors if not (allow_422 and e.startswith(RESOURCE_422))]
+        assert errors == []
+        assert self.urls and all(u.startswith(base + "/") or u.startswith(("data:", "blob:")) for u in self.urls), \
+            [u for u in self.urls if not u.startswith(base)]
+
+
+@pytest.fixture
+def page(browser, planter_server):
+    page = browser.new_page(viewport={"width": 1300, "height": 900})
+    watch = Watch(page)
+    page.goto(planter_server.url)
+    page.wait_for_selector("#paths path.current", state="attached", timeout=30_000)
+    page.wait_for_selector("#viewer[data-ready=true]", state="attached", timeout=60_000)
+    yield page, watch
+    page.close()
+
+
+def _d(page, name: str) -> str:
+    return page.get_attribute(f'#paths path.current[data-name="{name}"]', "d")
+
+
+def _edit(page, key: str, value: str) -> None:
+    page.fill(f'input[name="{key}"]', value)
+
+
+def test_the_form_has_every_key_and_the_metrics_a_row_each(page):
+    page, watch = page
+    for key in ("arm.L4", "arm.L3", "arm.beta", "gear_train.Rd", "cam.stroke", "operation.spacings"):
+        assert page.locator(f'input[name="{key}"]').count() == 1
+    assert page.locator('select[name="cam.law"]').count() == 1
+    assert "(published)" in page.text_content('.field[data-key="arm.L4"] .note')
+    assert page.text_content('.field[data-key="arm.L4"] .unit') == "mm"
+    keys = page.eval_on_selector_all("#metrics tr[data-key]", "rows => rows.map(r => r.dataset.key)")
+    assert "spacings.0.loop_height_mm" in keys and "spacings.0.goals.4_small_hole.met" in keys
+    assert page.locator("#paths path.outline").count() >= 6          # the ridge and the plug at each spacing
+
+
+def test_setting_L4_to_150_changes_the_paths_within_2_s(page, planter_server):
+    page, watch = page
+    before = _d(page, "Q 280")
+    loop = page.text_content('#metrics tr[data-key="spacings.0.loop_height_mm"] td:nth-child(2)')
+    _edit(page, "arm.L4", "150")
+    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
+                           ".getAttribute('d') !== before", arg=before, timeout=2_000)
+    assert page.text_content('#metrics tr[data-key="spacings.0.loop_height_mm"] td:nth-child(2)') != loop
+    watch.assert_clean(planter_server.base)
+
+
+def test_a_bad_value_shows_the_clis_message_at_the_field_and_the_page_goes_on(page, planter_server):
+    page, watch = page
+    before = _d(page, "Q 280")
+    _edit(page, "arm.L4", "-5")
+    at = '[data-error-for="arm.L4"]'
+    page.wait_for_function(f"document.querySelector('{at}').textContent.length > 0", timeout=10_000)
+    message = page.text_content(at)
+    assert "key 'arm.L4'" in message and "greater than 0" in message and "allowed" in message
+    assert _d(page, "Q 280") == before                               # the last good paths stay
+    _edit(page, "arm.L4", "150")
+    page.wait_for_function(f"document.querySelector('{at}').textContent === ''", timeout=10_000)
+    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
+                           ".getAttribute('d') !== before", arg=before, timeout=10_000)
+    watch.assert_clean(planter_server.base, allow_422=True)
+
+
+def test_check_fills_the_interference_table(page, planter_server):
+    page, watch = page
+    _edit(page, "output.sweep_step", "10")
+    page.wait_for_timeout(400)
+    page.click("button#check")
+    page.wait_for_selector("#check-progress:not([hidden])", state="attached", timeout=10_000)
+    page.wait_for_selector("#interference tbody tr[data-a][data-b]", state="attached", timeout=180_000)
+    rows = page.locator("#interference tbody tr[data-a][data-b]").count()
+    assert rows > 100
+    assert "checked: clear" in page.text_content("#check-status")
+    goal = page.text_content('#metrics tr[data-key="spacings.0.goals.6_duckbills_longer_than_plug.met"] '
+                             'td:nth-child(2)')
+    assert goal == "true"                                            # completed by the sweep
+    watch.assert_clean(planter_server.base)
+
+
+def test_two_registered_combinations_are_listed_and_overlaid(page, planter_server):
+    page, watch = page
+    page.fill("#register-name", "published")
+    page.click("button#register")
+    before = _d(page, "Q 280")
+    _edit(page, "arm.L4", "150")
+    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
+                           ".getAttribute('d') !== before", arg=before, timeout=10_000)
+    page.fill("#register-name", "longer back jaw")
+    page.click("button#register")
+    names = page.eval_on_selector_all("table#register tbody tr", "rows => rows.map(r => r.dataset.name)")
+    assert names == ["published", "longer back jaw"]
+    for name in names:
+        assert page.locator(f'#paths path.kept[data-combo="{name}"]').count() == 6
+    kept = page.get_attribute('#paths path.kept[data-combo="published"][data-name="Q 280"]', "d")
+    assert kept == before
+    heads = page.eval_on_selector_all("#metrics thead th", "cells => cells.map(c => c.textContent)")
+    assert heads == ["figure", "current", "published", "longer back jaw"]
+    row = page.eval_on_selector_all('#metrics tr[data-key="spacings.0.loop_height_mm"] td',
+                                    "cells => cells.map(c => c.textContent)")
+    assert row[1] == row[3] != row[2]
+    watch.assert_clean(planter_server.base)
+
+
+def test_save_writes_a_file_geomgen_check_accepts(page, planter_server, tmp_path):
+    page, watch = page
+    _edit(page, "arm.L3", "39")
+    page.wait_for_timeout(400)
+    page.fill("#save-name", "from-page.toml")
+    page.click("button#save")
+    page.wait_for_function("document.querySelector('#save-status').textContent.startsWith('saved')", timeout=10_000)
+    saved = planter_server.folder / "from-page.toml"
+    assert tomllib.loads(saved.read_text())["arm"]["L3"] == 39.0
+    run = subprocess.run([sys.executable, "-m", "geomgen", "check", str(saved), "--out", str(tmp_path / "out"),
+                          "--step", "10", "-q"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    watch.assert_clean(planter_server.base)
+
+
+def test_an_edit_cancels_a_running_check(page, planter_server):
+    page, watch = page
+    page.click("button#check")
+    page.wait_for_selector("#check-progress:not([hidden])", state="attached", timeout=10_000)
+    _edit(page, "arm.L4", "146")
+    page.wait_for_function("document.querySelector('#check-status').textContent.startsWith('cancelled')",
+                           timeout=10_000)
+    assert page.locator("#interference tbody tr").count() == 0
+    page.wait_for_timeout(1_000)                  # no answer of the cancelled job fills the table
+    assert page.locator("#interference tbody tr").count() == 0
+    watch.assert_clean(planter_server.base)
