@@ -52,8 +52,8 @@ def _post(base: str, token: str, body: dict) -> tuple[int, float]:
     return status, time.perf_counter() - t0
 
 
-def run(name: str) -> dict:
-    """The figures for one template."""
+def run(name: str, clients: int = CLIENTS) -> dict:
+    """The figures for one template with ``clients`` concurrent clients."""
     from geomgen import api
     template = ROOT / "templates" / f"{name}.toml"
     data = tomllib.loads(template.read_text(encoding="utf-8"))
@@ -80,7 +80,7 @@ def run(name: str) -> dict:
                 with lock:
                     codes.append(status)
                     times.append(dt)
-        threads = [threading.Thread(target=client, args=(c,)) for c in range(CLIENTS)]
+        threads = [threading.Thread(target=client, args=(c,)) for c in range(clients)]
         wall = time.perf_counter()
         for t in threads:
             t.start()
@@ -91,19 +91,25 @@ def run(name: str) -> dict:
         proc.terminate()
         proc.wait(10)
     q = statistics.quantiles(times, n=100)
-    return {"template": name, "requests": len(times), "ok": codes.count(200), "p50_ms": 1000 * q[49],
-            "p95_ms": 1000 * q[94], "max_ms": 1000 * max(times), "per_s": len(times) / wall,
+    return {"template": name, "clients": clients, "requests": len(times), "ok": codes.count(200),
+            "p50_ms": 1000 * q[49], "p95_ms": 1000 * q[94], "max_ms": 1000 * max(times), "per_s": len(times) / wall,
             "baseline_ms": 1000 * baseline}
 
 
 def main(argv: list[str]) -> None:
     names = argv or ["planter", "pickup", "seedmeter"]
-    print(f"{CLIENTS} clients x {REQUESTS} evaluate requests, each a parameter set of its own")
-    print(f"{'template':<10} {'200s':>9} {'p50 ms':>8} {'p95 ms':>8} {'max ms':>8} {'req/s':>7} "
+    print(f"{REQUESTS} evaluate requests per client, each a parameter set of its own; 16 clients at once, "
+          "then one alone (a designer at the page)")
+    print(f"{'template':<10} {'clients':>7} {'200s':>9} {'p50 ms':>8} {'p95 ms':>8} {'max ms':>8} {'req/s':>7} "
           f"{'1 evaluate ms':>14} {'p95/1':>6}")
     for name in names:
-        r = run(name)
-        print(f"{r['template']:<10} {r['ok']:>4}/{r['requests']:<4} {r['p50_ms']:>8.0f} {r['p95_ms']:>8.0f} "
+        for clients in (CLIENTS, 1):
+            _row(run(name, clients))
+
+
+def _row(r: dict) -> None:
+    print(f"{r['template']:<10} {r['clients']:>7} {r['ok']:>4}/{r['requests']:<4} {r['p50_ms']:>8.0f} "
+          f"{r['p95_ms']:>8.0f} "
               f"{r['max_ms']:>8.0f} {r['per_s']:>7.1f} {r['baseline_ms']:>14.0f} "
               f"{r['p95_ms'] / r['baseline_ms']:>6.1f}")
 

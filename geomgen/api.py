@@ -21,7 +21,8 @@ import numpy as np
 from geomgen.params import ParamError, Params, load_params, validate_data
 from geomgen.params.loader import validation_errors
 
-__all__ = ["ParamError", "Params", "check", "evaluate", "generate", "load", "model_glb", "parse", "problems"]
+__all__ = ["ParamError", "Params", "check", "evaluate", "evaluate_json", "generate", "load", "model_glb", "parse",
+           "problems"]
 
 PATH_DECIMALS = 3
 """Decimals (mm) of the path and outline points ``evaluate`` returns."""
@@ -56,11 +57,6 @@ def _points(xy: np.ndarray) -> list[list[float]]:
     return np.round(np.asarray(xy, dtype=float), PATH_DECIMALS).tolist()
 
 
-def _json(data: Any) -> Any:
-    """``data`` as plain JSON values (as report.json holds them)."""
-    return json.loads(json.dumps(data, allow_nan=False))
-
-
 def evaluate(params: Params) -> dict[str, Any]:
     """The mechanism's figures without the interference sweep, writing nothing.
 
@@ -75,21 +71,25 @@ def evaluate(params: Params) -> dict[str, Any]:
     Raises:
         ParamError: the parameters do not make a working mechanism (``GeometryError``).
     """
-    from geomgen.export.report import report_data
     from geomgen.mechanisms import registry
     from geomgen.pipeline import build
     assembly = build(params)
     mech = registry.get(assembly.mechanism)
-    data = report_data(assembly, {}, "", [], interference={})
-    metrics, pending = mech.unswept(data["metrics"]) if mech.unswept else (data["metrics"], [])
+    # what report.json holds of them (export.report.report_data), without its provenance and parts
+    metrics, pending = mech.unswept(assembly.metrics) if mech.unswept else (assembly.metrics, [])
     traces = mech.traces(assembly, params) if mech.traces else {"paths": {}, "outlines": {}}
-    return _json({
+    return {
         "mechanism": assembly.mechanism, "cycle_deg": float(assembly.cycle_deg),
-        "metrics": metrics, "derived": data["derived"], "pending": pending,
+        "metrics": metrics, "derived": assembly.derived, "pending": pending,
         "paths": {k: _points(v) for k, v in traces["paths"].items()},
         "outlines": {k: _points(v) for k, v in traces["outlines"].items()},
-        "warnings": data["warnings"], "failures": data["failures"],
-    })
+        "warnings": list(assembly.warnings), "failures": list(assembly.failures),
+    }
+
+
+def evaluate_json(params: Params) -> str:
+    """``evaluate``'s result as JSON text (as report.json writes its values: no NaN)."""
+    return json.dumps(evaluate(params), allow_nan=False, separators=(",", ":"))
 
 
 def model_glb(params: Params, *, frames: int = 181) -> bytes:

@@ -22,6 +22,7 @@ import hmac
 import json
 import math
 import re
+from collections import OrderedDict
 from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -38,6 +39,9 @@ from geomgen.serve.served import Served, SaveError
 
 MAX_BODY = 1_000_000
 """Largest request body, bytes."""
+ANSWERS = 128
+"""Evaluations kept, the most recent: an edit undone, or a kept combination shown again, is
+answered at once (an evaluation depends on its parameters alone)."""
 STATIC = Path(__file__).resolve().parent / "static"
 VIEWER = Path(__file__).resolve().parent.parent / "export" / "viewer"
 FILES = {"app.js": (STATIC / "app.js", "text/javascript"), "app.css": (STATIC / "app.css", "text/css"),
@@ -175,17 +179,24 @@ def create_app(settings: Settings) -> Starlette:
 
     async def evaluate(request: Request) -> Response:
         params = _params(await _body(request), served)
-        status, value = await settings.state["evaluator"].run(evaluate_task, params)
+        key = json.dumps(params, sort_keys=True, separators=(",", ":"))
+        cache = settings.state["answers"]
+        if key not in cache:
+            cache[key] = await settings.state["evaluator"].run(evaluate_task, params, served.path.name)
+            while len(cache) > ANSWERS:
+                cache.popitem(last=False)
+        cache.move_to_end(key)
+        status, value = cache[key]
         if status == "ok":
-            return JSONResponse(value)
-        return JSONResponse({"errors": value}, status_code=422 if status == "invalid" else 500)
+            return Response(value, media_type="application/json")
+        return JSONResponse({"errors": value}, status_code=422)
 
     async def model(request: Request) -> Response:
         params = _params(await _body(request), served)
-        status, value = await settings.state["evaluator"].run(model_task, params)
+        status, value = await settings.state["evaluator"].run(model_task, params, served.path.name)
         if status == "ok":
             return Response(value, media_type="model/gltf-binary")
-        return JSONResponse({"errors": value}, status_code=422 if status == "invalid" else 500)
+        return JSONResponse({"errors": value}, status_code=422)
 
     async def check(request: Request) -> Response:
         params = _params(await _body(request), served)
@@ -210,8 +221,8 @@ def create_app(settings: Settings) -> Starlette:
 
     @asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:
-        evaluator = Evaluator(settings.evaluate_workers, settings.evaluate_limit_s)
-        settings.state.update(evaluator=evaluator, jobs=Jobs(settings.check_limit))
+        evaluator = Evaluator(settings.evaluate_workers, settings.evaluate_limit_s, warm_with=str(served.path))
+        settings.state.update(evaluator=evaluator, jobs=Jobs(settings.check_limit), answers=OrderedDict())
         await asyncio.get_running_loop().run_in_executor(None, evaluator.warm)
         try:
             yield

@@ -20,57 +20,69 @@ class GaveUp(Exception):
     """An evaluation ran past its time limit, or its worker was lost."""
 
 
-def _warm() -> None:
-    """Import what every evaluation needs, once per worker."""
-    from geomgen import api                                 # noqa: F401
+def _warm(path: str | None = None) -> None:
+    """Import what every evaluation needs, and evaluate the served file once, so that the
+    worker's caches (the gears' tooth meshes) are filled before the first request: once per worker."""
+    from geomgen import api
     from geomgen.mechanisms import registry
     registry.mechanisms()
+    if path is not None:
+        try:
+            api.evaluate(api.load(path))
+        except api.ParamError:
+            pass
 
 
-def evaluate_task(data: dict[str, Any]) -> tuple[str, Any]:
-    """In a worker: ("ok", evaluate's result) or ("invalid", [{key, message}]) for parameters the
-    mechanism cannot be built from."""
+def _noop() -> None:
+    pass
+
+
+def evaluate_task(data: dict[str, Any], name: str) -> tuple[str, Any]:
+    """In a worker: ("ok", evaluate's result as JSON text) or ("invalid", [{key, message}]) for
+    parameters the mechanism cannot be built from; ``name`` is the file the messages name."""
     from geomgen import api
     try:
-        return "ok", api.evaluate(api.parse(data, name="the page's parameters"))
+        return "ok", api.evaluate_json(api.parse(data, name=name))
     except api.ParamError as exc:
         return "invalid", [{"key": exc.key or "", "message": str(exc)}]
 
 
-def model_task(data: dict[str, Any]) -> tuple[str, Any]:
-    """In a worker: ("ok", GLB bytes) or ("invalid", [{key, message}])."""
+def model_task(data: dict[str, Any], name: str) -> tuple[str, Any]:
+    """In a worker: ("ok", GLB bytes) or ("invalid", [{key, message}]); ``name`` is the file the
+    messages name."""
     from geomgen import api
     try:
-        return "ok", api.model_glb(api.parse(data, name="the page's parameters"))
+        return "ok", api.model_glb(api.parse(data, name=name))
     except api.ParamError as exc:
         return "invalid", [{"key": exc.key or "", "message": str(exc)}]
 
 
 class Evaluator:
-    """A pool of ``workers`` spawned processes that runs tasks with a time limit of ``limit_s``."""
+    """A pool of ``workers`` spawned processes that runs tasks with a time limit of ``limit_s``;
+    each worker evaluates the file ``warm_with`` as it starts."""
 
-    def __init__(self, workers: int, limit_s: float) -> None:
-        self.workers, self.limit_s = workers, limit_s
+    def __init__(self, workers: int, limit_s: float, *, warm_with: str | None = None) -> None:
+        self.workers, self.limit_s, self.warm_with = workers, limit_s, warm_with
         self.pool = self._new_pool()
 
     def _new_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_warm)
+                                   initializer=_warm, initargs=(self.warm_with,))
 
     def warm(self) -> None:
-        """Start every worker now, so that the first requests do not wait for their imports."""
-        for f in [self.pool.submit(_warm) for _ in range(self.workers)]:
+        """Start every worker now, so that the first requests wait neither for imports nor caches."""
+        for f in [self.pool.submit(_noop) for _ in range(self.workers)]:
             f.result()
 
-    async def run(self, task: Any, data: dict[str, Any]) -> tuple[str, Any]:
-        """``task(data)`` on the pool.
+    async def run(self, task: Any, *args: Any) -> tuple[str, Any]:
+        """``task(*args)`` on the pool.
 
         Raises:
             GaveUp: it ran past the limit (the pool is replaced) or its worker died.
         """
         pool = self.pool
         try:
-            future = asyncio.wrap_future(pool.submit(task, data))
+            future = asyncio.wrap_future(pool.submit(task, *args))
             return await asyncio.wait_for(future, self.limit_s)
         except asyncio.TimeoutError:
             self._replace(pool)
