@@ -14,12 +14,15 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any, Callable
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
 from geomgen.params import ParamError, Params, load_params, validate_data
 from geomgen.params.loader import validation_errors
+
+if TYPE_CHECKING:
+    from geomgen.timings import Timings
 
 __all__ = ["ParamError", "Params", "check", "evaluate", "evaluate_json", "generate", "load", "model_glb", "parse",
            "problems"]
@@ -108,9 +111,12 @@ def model_glb(params: Params, *, frames: int = 181) -> bytes:
 
 
 def check(path: str | Path, out_dir: str | Path | None = None, *, progress: Callable[[str], None] | None = None,
-          workers: int | None = None, force: bool = False) -> dict[str, Any]:
+          workers: int | None = None, force: bool = False, step_deg: float | None = None,
+          timings: Timings | None = None) -> dict[str, Any]:
     """``geomgen check``: the certified sweep and every check, writing report.json, report.md and
-    report.html into ``out_dir`` (default ``out/<file stem>``).
+    report.html into ``out_dir`` (default ``out/<file stem>``).  ``step_deg`` is the sweep's
+    sampling step (default the file's ``output.sweep_step``); ``timings`` collects each
+    stage's wall time; ``force`` writes into a folder geomgen did not write.
 
     Returns:
         report.json's content.
@@ -121,14 +127,15 @@ def check(path: str | Path, out_dir: str | Path | None = None, *, progress: Call
     from geomgen.pipeline import run
     kwargs: dict[str, Any] = {"progress": progress} if progress is not None else {}
     result = run(Path(path), None if out_dir is None else Path(out_dir), report_only=True, workers=workers,
-                 force=force, **kwargs)
+                 force=force, step_deg=step_deg, timings=timings, **kwargs)
     return result.report
 
 
 def generate(path: str | Path, out_dir: str | Path | None = None, *, formats: tuple[str, ...] | None = None,
              progress: Callable[[str], None] | None = None, workers: int | None = None,
-             force: bool = False) -> dict[str, Any]:
-    """``geomgen generate``: every file (``formats`` of stl, dxf, usd, step; default all) and the report.
+             force: bool = False, step_deg: float | None = None, timings: Timings | None = None) -> dict[str, Any]:
+    """``geomgen generate``: every file (``formats`` of stl, dxf, usd, step; default all) and the
+    report, into ``out_dir``; the other options as for ``check``.
 
     Returns:
         report.json's content.
@@ -139,5 +146,5 @@ def generate(path: str | Path, out_dir: str | Path | None = None, *, formats: tu
     from geomgen.pipeline import FORMATS, run
     kwargs: dict[str, Any] = {"progress": progress} if progress is not None else {}
     result = run(Path(path), None if out_dir is None else Path(out_dir), formats=formats or FORMATS,
-                 workers=workers, force=force, **kwargs)
+                 workers=workers, force=force, step_deg=step_deg, timings=timings, **kwargs)
     return result.report

@@ -165,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         from geomgen.serve import command as serve
         return serve.main(args)
 
-    from geomgen.pipeline import run
+    from geomgen import api
     from geomgen.timings import Timings
     progress = _Progress(not args.quiet)
     timings = Timings()
@@ -173,11 +173,14 @@ def main(argv: list[str] | None = None) -> int:
         print(f"geomgen: error: cannot write the timings file {args.timings}: its folder does not exist "
               "(nothing was written)", file=sys.stderr)
         return EXIT_ENVIRONMENT
+    out_dir = args.out if args.out is not None else _default_out(args.params)
     try:
-        result = run(args.params, args.out,
-                     formats=getattr(args, "formats", ("stl", "dxf", "usd", "step")),
-                     report_only=args.command == "check", step_deg=args.step, force=args.force,
-                     progress=progress, timings=timings)
+        if args.command == "check":
+            report = api.check(args.params, args.out, step_deg=args.step, force=args.force, progress=progress,
+                               timings=timings)
+        else:
+            report = api.generate(args.params, args.out, formats=args.formats, step_deg=args.step, force=args.force,
+                                  progress=progress, timings=timings)
     except ParamError as exc:
         progress.done()
         print(f"geomgen: error: {exc}", file=sys.stderr)
@@ -198,13 +201,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.timings is not None:
         failed = _write_timings(args.timings, timings)
         if failed:
-            print(f"geomgen: error: {failed} (the output in {result.out_dir} was written)", file=sys.stderr)
+            print(f"geomgen: error: {failed} (the output in {out_dir} was written)", file=sys.stderr)
             return EXIT_ENVIRONMENT
-    report = result.report
     for w in report.get("warnings", []):
         print(f"geomgen: warning: {w}", file=sys.stderr)
     collides = bool(report.get("interference", {}).get("collides", False)) or bool(report.get("failures"))
     if not args.quiet:
-        print(f"{report['mechanism']}: {len(report['files']) + 1} files in {result.out_dir}; "
-              f"open {result.out_dir / 'report.html'} in a browser")
+        print(f"{report['mechanism']}: {len(report['files']) + 1} files in {out_dir}; "
+              f"open {out_dir / 'report.html'} in a browser")
     return EXIT_INTERFERENCE if collides else EXIT_OK
