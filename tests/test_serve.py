@@ -91,6 +91,12 @@ def test_a_bad_value_is_422_naming_the_key(planter_server, data, values, key, wo
     assert words in error["message"] and "planter.toml" in error["message"] and "allowed" in error["message"]
 
 
+def test_another_mechanism_is_refused(planter_server):
+    pickup = tomllib.loads((TEMPLATES / "pickup.toml").read_text(encoding="utf-8"))
+    status, answer = planter_server.request("POST", "/api/evaluate", {"params": pickup})
+    assert status == 422 and answer["errors"][0]["key"] == "mechanism"
+
+
 def test_a_geometry_that_does_not_work_is_422_naming_its_key(planter_server, data):
     status, answer = planter_server.request("POST", "/api/evaluate", {"params": _with(data, gear_train__Rd=121.0)})
     assert status == 422 and answer["errors"][0]["key"]

@@ -116,6 +116,10 @@ def _params(body: dict[str, Any], served: Served) -> dict[str, Any]:
     params = body.get("params")
     if not isinstance(params, dict):
         raise BadRequest(422, "the body needs \"params\": the parameter file's tables as a JSON object")
+    mechanism = served.params.mechanism
+    if params.get("mechanism") != mechanism:
+        raise _Invalid([{"key": "mechanism", "message": f"{served.path.name}: key 'mechanism': this server serves "
+                                                         f"a {mechanism} (allowed: \"{mechanism}\")"}])
     problems = served.problems(params)
     if problems:
         raise _Invalid([{"key": p.key or "", "message": str(p)} for p in problems])
