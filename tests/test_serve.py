@@ -253,3 +253,10 @@ def test_sigint_stops_it_within_5_s(tmp_path):
     server = Server(params)
     assert server.request("GET", "/api/form")[0] == 200
     assert server.stop(signal.SIGINT) == 0
+
+
+def test_sigterm_right_after_the_first_line_stops_it_cleanly(tmp_path):
+    params = tmp_path / "planter.toml"
+    params.write_text((TEMPLATES / "planter.toml").read_text())
+    server = Server(params)
+    assert server.stop() == 0                     # while its workers are still starting

@@ -91,9 +91,13 @@ def _hosts(host: str, port: int) -> set[str]:
     return {f"{shown}:{port}", f"localhost:{port}"}
 
 
-def _server(config: Any) -> Any:
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def _server(config: Any, early: threading.Event) -> Any:
     """A uvicorn server that stops on SIGINT or SIGTERM and then exits 0 (uvicorn itself raises
-    the signal again once stopped, so the process would die of it)."""
+    the signal again once stopped, so the process would die of it); ``early`` is set by a signal
+    that came before it started, which stops it as soon as it has."""
     import uvicorn
 
     class Server(uvicorn.Server):
@@ -102,7 +106,9 @@ def _server(config: Any) -> Any:
             if threading.current_thread() is not threading.main_thread():
                 yield
                 return
-            old = {sig: signal.signal(sig, self.handle_exit) for sig in (signal.SIGINT, signal.SIGTERM)}
+            old = {sig: signal.signal(sig, self.handle_exit) for sig in STOP_SIGNALS}
+            if early.is_set():
+                self.should_exit = True
             try:
                 yield
             finally:
@@ -114,6 +120,9 @@ def _server(config: Any) -> Any:
 
 def main(args: argparse.Namespace) -> int:
     """Run the server until SIGINT or SIGTERM; returns the exit status."""
+    early = threading.Event()                     # a stop asked for before uvicorn listens for it
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, lambda *_: early.set())
     import uvicorn
 
     from geomgen.params import ParamError
@@ -145,11 +154,10 @@ def main(args: argparse.Namespace) -> int:
               file=sys.stderr)
     print(f"geomgen: serving {served.path.name}; stop with Ctrl-C", file=sys.stderr)
     config = uvicorn.Config(app, log_level="warning", access_log=False, lifespan="on", timeout_graceful_shutdown=2)
-    server = _server(config)
-    if not args.no_browser:
+    server = _server(config, early)
+    if not args.no_browser and not early.is_set():
         threading.Timer(0.5, webbrowser.open, args=(url,)).start()
-    try:
+    if not early.is_set():
         server.run(sockets=[sock])
-    finally:
-        sock.close()
+    sock.close()
     return EXIT_OK
