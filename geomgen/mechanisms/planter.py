@@ -642,7 +642,8 @@ def unswept_metrics(metrics: dict) -> tuple[dict, list[str]]:
     """Goal 6 before the sweep: unknown until the sweep shows the two arms' duckbills clear.
 
     Returns:
-        (a copy of ``metrics`` with goal 6's ``met`` and ``arms_duckbills_clear`` None, their key paths).
+        (a copy of ``metrics`` with goal 6's ``met`` and ``arms_duckbills_clear`` None and its
+        ``note`` saying so, the key paths of those three).
     """
     metrics = copy.deepcopy(metrics)
     pending = []

@@ -42,8 +42,9 @@ class Mechanism:
             sweep (a new object; nothing is changed in place), or None.
         traces: (assembly, params) -> the 2D paths and outlines the design page draws
             (``geomgen.mechanisms.traces``), or None.
-        unswept: metrics -> (a copy with every figure that ``after_sweep`` completes set to
-            None, the key paths of those figures): what is known before the sweep.
+        unswept: metrics -> (a copy in which every figure that ``after_sweep`` completes is a
+            placeholder, None or a note saying so; the key paths of those figures): what is
+            known before the sweep, or None when ``after_sweep`` completes nothing.
     """
 
     name: str
