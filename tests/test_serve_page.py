@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import time
 import tomllib
 
 import pytest
@@ -42,6 +43,20 @@ def page(browser, planter_server):
     page.close()
 
 
+def _until(page, check, timeout_ms: int, what: str) -> None:
+    """Poll ``check()`` from Python until it is true (the page's CSP allows no eval, which
+    ``wait_for_function`` needs), failing after ``timeout_ms``."""
+    deadline = time.monotonic() + timeout_ms / 1000.0
+    while not check():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"not within {timeout_ms} ms: {what}")
+        page.wait_for_timeout(25)
+
+
+def _changed(page, name: str, before: str):
+    return lambda: _d(page, name) != before
+
+
 def _d(page, name: str) -> str:
     return page.get_attribute(f'#paths path.current[data-name="{name}"]', "d")
 
@@ -67,8 +82,7 @@ def test_setting_L4_to_150_changes_the_paths_within_2_s(page, planter_server):
     before = _d(page, "Q 280")
     loop = page.text_content('#metrics tr[data-key="spacings.0.loop_height_mm"] td:nth-child(2)')
     _edit(page, "arm.L4", "150")
-    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
-                           ".getAttribute('d') !== before", arg=before, timeout=2_000)
+    _until(page, _changed(page, "Q 280", before), 2_000, "#paths redrawn")
     assert page.text_content('#metrics tr[data-key="spacings.0.loop_height_mm"] td:nth-child(2)') != loop
     watch.assert_clean(planter_server.base)
 
@@ -78,14 +92,13 @@ def test_a_bad_value_shows_the_clis_message_at_the_field_and_the_page_goes_on(pa
     before = _d(page, "Q 280")
     _edit(page, "arm.L4", "-5")
     at = '[data-error-for="arm.L4"]'
-    page.wait_for_function(f"document.querySelector('{at}').textContent.length > 0", timeout=10_000)
+    _until(page, lambda: page.text_content(at) != "", 10_000, "the error at the field")
     message = page.text_content(at)
     assert "key 'arm.L4'" in message and "greater than 0" in message and "allowed" in message
     assert _d(page, "Q 280") == before                               # the last good paths stay
     _edit(page, "arm.L4", "150")
-    page.wait_for_function(f"document.querySelector('{at}').textContent === ''", timeout=10_000)
-    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
-                           ".getAttribute('d') !== before", arg=before, timeout=10_000)
+    _until(page, lambda: page.text_content(at) == "", 10_000, "the error cleared")
+    _until(page, _changed(page, "Q 280", before), 10_000, "#paths redrawn")
     watch.assert_clean(planter_server.base, allow_422=True)
 
 
@@ -111,8 +124,7 @@ def test_two_registered_combinations_are_listed_and_overlaid(page, planter_serve
     page.click("button#register")
     before = _d(page, "Q 280")
     _edit(page, "arm.L4", "150")
-    page.wait_for_function("before => document.querySelector('#paths path.current[data-name=\"Q 280\"]')"
-                           ".getAttribute('d') !== before", arg=before, timeout=10_000)
+    _until(page, _changed(page, "Q 280", before), 10_000, "#paths redrawn")
     page.fill("#register-name", "longer back jaw")
     page.click("button#register")
     names = page.eval_on_selector_all("table#register tbody tr", "rows => rows.map(r => r.dataset.name)")
@@ -135,7 +147,7 @@ def test_save_writes_a_file_geomgen_check_accepts(page, planter_server, tmp_path
     page.wait_for_timeout(400)
     page.fill("#save-name", "from-page.toml")
     page.click("button#save")
-    page.wait_for_function("document.querySelector('#save-status').textContent.startsWith('saved')", timeout=10_000)
+    _until(page, lambda: page.text_content("#save-status").startswith("saved"), 10_000, "saved")
     saved = planter_server.folder / "from-page.toml"
     assert tomllib.loads(saved.read_text())["arm"]["L3"] == 39.0
     run = subprocess.run([sys.executable, "-m", "geomgen", "check", str(saved), "--out", str(tmp_path / "out"),
@@ -149,8 +161,7 @@ def test_an_edit_cancels_a_running_check(page, planter_server):
     page.click("button#check")
     page.wait_for_selector("#check-progress:not([hidden])", state="attached", timeout=10_000)
     _edit(page, "arm.L4", "146")
-    page.wait_for_function("document.querySelector('#check-status').textContent.startsWith('cancelled')",
-                           timeout=10_000)
+    _until(page, lambda: page.text_content("#check-status").startswith("cancelled"), 10_000, "cancelled")
     assert page.locator("#interference tbody tr").count() == 0
     page.wait_for_timeout(1_000)                  # no answer of the cancelled job fills the table
     assert page.locator("#interference tbody tr").count() == 0

@@ -49,6 +49,10 @@ FILES = {"app.js": (STATIC / "app.js", "text/javascript"), "app.css": (STATIC / 
          "LICENSE-three.txt": (VIEWER / "LICENSE-three.txt", "text/plain")}
 """The only files served, all from the package (no request names a path)."""
 _CLIENT = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
+CSP = ("default-src 'self'; script-src 'self'; connect-src 'self'; img-src 'self' data: blob:; "
+       "style-src 'self' 'unsafe-inline'; object-src 'none'; base-uri 'none'; form-action 'none'; "
+       "frame-ancestors 'none'")
+"""The page may load and talk to this server alone: the browser itself refuses anything else."""
 
 
 class BadRequest(Exception):
@@ -170,7 +174,8 @@ def create_app(settings: Settings) -> Starlette:
             return Response("geomgen serve: open the address it printed, with its ?token=", status_code=401,
                             media_type="text/plain")
         return FileResponse(STATIC / "index.html", media_type="text/html",
-                            headers={"Cache-Control": "no-store", "Referrer-Policy": "no-referrer"})
+                            headers={"Cache-Control": "no-store", "Referrer-Policy": "no-referrer",
+                                     "Content-Security-Policy": CSP, "X-Frame-Options": "DENY"})
 
     async def static(request: Request) -> Response:
         found = FILES.get(request.path_params["name"])

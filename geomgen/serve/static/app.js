@@ -382,6 +382,7 @@
     for (const g of form.groups) base[g.table] = {};
     base.mechanism = form.mechanism;
     buildForm();
+    $("#params").addEventListener("submit", (e) => e.preventDefault());
     $("#check").addEventListener("click", check);
     $("button#register").addEventListener("click", register);
     $("#save").addEventListener("click", save);
