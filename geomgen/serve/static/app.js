@@ -267,6 +267,12 @@
     const res = await api("GET", "/api/jobs/" + id);
     const data = await res.json();
     if (job !== id) return;
+    if (!res.ok) {
+      job = null;
+      $("#check-progress").hidden = true;
+      $("#check-status").textContent = "the check was lost: " + (data.errors ? data.errors[0].message : res.status);
+      return;
+    }
     $("#check-progress").value = data.progress || 0;
     if (data.state === "running") { poll = setTimeout(() => follow(id), 400); return; }
     job = null;
