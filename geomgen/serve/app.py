@@ -141,20 +141,34 @@ def _client(request: Request) -> str:
     return named if _CLIENT.match(named) else (request.client.host if request.client else "?")
 
 
-def create_app(settings: Settings) -> Starlette:
-    """The app serving ``settings.served``; its worker processes start and stop with it."""
-    served, token = settings.served, settings.token
+class Handlers:
+    """The app's request handlers over one ``Settings``: the page, the static files and the API."""
 
-    def authorised(request: Request) -> bool:
-        given = request.headers.get("authorization", "")
-        return hmac.compare_digest(given.encode(), f"Bearer {token}".encode())
+    def __init__(self, settings: Settings) -> None:
+        self.settings, self.served = settings, settings.served
 
-    def guard(handler: Any) -> Any:
+    def _refused(self, request: Request, *, token_in_query: bool = False) -> Response | None:
+        """The answer to a request from another Host (421) or without the token (401), or None."""
+        hosts = self.settings.hosts
+        if hosts and request.headers.get("host", "") not in hosts:
+            return _errors(421, "this server answers only to the address it printed")
+        if token_in_query:
+            given, wanted = request.query_params.get("token", ""), self.settings.token
+        else:
+            given, wanted = request.headers.get("authorization", ""), f"Bearer {self.settings.token}"
+        if not hmac.compare_digest(given.encode(), wanted.encode()):
+            if token_in_query:
+                return Response("geomgen serve: open the address it printed, with its ?token=", status_code=401,
+                                media_type="text/plain")
+            return _errors(401, "missing or wrong token: send Authorization: Bearer TOKEN")
+        return None
+
+    def guard(self, handler: Any) -> Any:
+        """``handler`` behind the Host and token checks, its refusals as JSON errors."""
         async def wrapped(request: Request) -> Response:
-            if settings.hosts and request.headers.get("host", "") not in settings.hosts:
-                return _errors(421, "this server answers only to the address it printed")
-            if not authorised(request):
-                return _errors(401, "missing or wrong token: send Authorization: Bearer TOKEN")
+            refused = self._refused(request)
+            if refused is not None:
+                return refused
             try:
                 return await handler(request)
             except BadRequest as exc:
@@ -167,31 +181,29 @@ def create_app(settings: Settings) -> Starlette:
                 return _errors(exc.status, str(exc), exc.key)
         return wrapped
 
-    async def index(request: Request) -> Response:
-        if settings.hosts and request.headers.get("host", "") not in settings.hosts:
-            return _errors(421, "this server answers only to the address it printed")
-        if not hmac.compare_digest(request.query_params.get("token", "").encode(), token.encode()):
-            return Response("geomgen serve: open the address it printed, with its ?token=", status_code=401,
-                            media_type="text/plain")
+    async def index(self, request: Request) -> Response:
+        refused = self._refused(request, token_in_query=True)
+        if refused is not None:
+            return refused
         return FileResponse(STATIC / "index.html", media_type="text/html",
                             headers={"Cache-Control": "no-store", "Referrer-Policy": "no-referrer",
                                      "Content-Security-Policy": CSP, "X-Frame-Options": "DENY"})
 
-    async def static(request: Request) -> Response:
+    async def static(self, request: Request) -> Response:
         found = FILES.get(request.path_params["name"])
         if found is None:
             return Response("not found", status_code=404, media_type="text/plain")
         return FileResponse(found[0], media_type=found[1])
 
-    async def form(request: Request) -> Response:
-        return JSONResponse(served.form())
+    async def form(self, request: Request) -> Response:
+        return JSONResponse(self.served.form())
 
-    async def evaluate(request: Request) -> Response:
-        params = _params(await _body(request), served)
+    async def evaluate(self, request: Request) -> Response:
+        params = _params(await _body(request), self.served)
         key = json.dumps(params, sort_keys=True, separators=(",", ":"))
-        cache = settings.state["answers"]
+        cache = self.settings.state["answers"]
         if key not in cache:
-            cache[key] = await settings.state["evaluator"].run(evaluate_task, params, served.path.name)
+            cache[key] = await self.settings.state["evaluator"].run(evaluate_task, params, self.served.path.name)
             while len(cache) > ANSWERS:
                 cache.popitem(last=False)
         cache.move_to_end(key)
@@ -200,37 +212,39 @@ def create_app(settings: Settings) -> Starlette:
             return Response(value, media_type="application/json")
         return JSONResponse({"errors": value}, status_code=422)
 
-    async def model(request: Request) -> Response:
-        params = _params(await _body(request), served)
-        status, value = await settings.state["evaluator"].run(model_task, params, served.path.name)
+    async def model(self, request: Request) -> Response:
+        params = _params(await _body(request), self.served)
+        status, value = await self.settings.state["evaluator"].run(model_task, params, self.served.path.name)
         if status == "ok":
             return Response(value, media_type="model/gltf-binary")
         return JSONResponse({"errors": value}, status_code=422)
 
-    async def check(request: Request) -> Response:
-        params = _params(await _body(request), served)
-        text = served.text_with(params)
-        job = settings.state["jobs"].start(_client(request), text, served.path.name)
+    async def check(self, request: Request) -> Response:
+        params = _params(await _body(request), self.served)
+        text = self.served.text_with(params)
+        job = self.settings.state["jobs"].start(_client(request), text, self.served.path.name)
         if job is None:
-            return _errors(429, f"{settings.check_limit} checks are running already; try again when one ends")
+            return _errors(429, f"{self.settings.check_limit} checks are running already; try again when one ends")
         return JSONResponse({"job": job.id}, status_code=202)
 
-    async def job(request: Request) -> Response:
-        found = settings.state["jobs"].get(request.path_params["job"])
+    async def job(self, request: Request) -> Response:
+        found = self.settings.state["jobs"].get(request.path_params["job"])
         if found is None:
             return _errors(404, "no such job")
         if request.method == "DELETE":
             found.cancel()
         return JSONResponse(found.view())
 
-    async def save(request: Request) -> Response:
+    async def save(self, request: Request) -> Response:
         body = await _body(request)
-        params = _params(body, served)
-        return JSONResponse(served.save(body.get("name"), params, overwrite=body.get("overwrite") is True))
+        params = _params(body, self.served)
+        return JSONResponse(self.served.save(body.get("name"), params, overwrite=body.get("overwrite") is True))
 
     @asynccontextmanager
-    async def lifespan(app: Starlette) -> AsyncIterator[None]:
-        evaluator = Evaluator(settings.evaluate_workers, settings.evaluate_limit_s, warm_with=str(served.path))
+    async def lifespan(self, app: Starlette) -> AsyncIterator[None]:
+        """Start the evaluation workers (warmed) and the jobs; stop both when the server stops."""
+        settings = self.settings
+        evaluator = Evaluator(settings.evaluate_workers, settings.evaluate_limit_s, warm_with=str(self.served.path))
         settings.state.update(evaluator=evaluator, jobs=Jobs(settings.check_limit), answers=OrderedDict())
         await asyncio.get_running_loop().run_in_executor(None, evaluator.warm)
         try:
@@ -239,9 +253,14 @@ def create_app(settings: Settings) -> Starlette:
             settings.state["jobs"].stop_all()
             evaluator.close()
 
-    routes = [Route("/", index), Route("/static/{name}", static),
-              Route("/api/form", guard(form)), Route("/api/evaluate", guard(evaluate), methods=["POST"]),
-              Route("/api/model", guard(model), methods=["POST"]), Route("/api/check", guard(check), methods=["POST"]),
-              Route("/api/jobs/{job}", guard(job), methods=["GET", "DELETE"]),
-              Route("/api/save", guard(save), methods=["POST"])]
-    return Starlette(routes=routes, lifespan=lifespan)
+
+def create_app(settings: Settings) -> Starlette:
+    """The app serving ``settings.served``; its worker processes start and stop with it."""
+    h = Handlers(settings)
+    routes = [Route("/", h.index), Route("/static/{name}", h.static),
+              Route("/api/form", h.guard(h.form)), Route("/api/evaluate", h.guard(h.evaluate), methods=["POST"]),
+              Route("/api/model", h.guard(h.model), methods=["POST"]),
+              Route("/api/check", h.guard(h.check), methods=["POST"]),
+              Route("/api/jobs/{job}", h.guard(h.job), methods=["GET", "DELETE"]),
+              Route("/api/save", h.guard(h.save), methods=["POST"])]
+    return Starlette(routes=routes, lifespan=h.lifespan)
