@@ -8,6 +8,7 @@ import copy
 import json
 import re
 import signal
+import os
 import subprocess
 import sys
 import time
@@ -151,7 +152,8 @@ def test_saved_file_keeps_the_comments_and_check_gives_evaluates_metrics(planter
         [line for line in served.splitlines() if not line.startswith(("L4 =", "spacings ="))]
     out = tmp_path / "checked"
     run = subprocess.run([sys.executable, "-m", "geomgen", "check", str(s.folder / "mine.toml"), "--out", str(out),
-                          "--step", "10", "-q"], capture_output=True, text=True)
+                          "--step", "10", "-q"], capture_output=True, text=True,
+                         preexec_fn=lambda: os.nice(10))     # behind the page's timed redraws
     assert run.returncode == 0, run.stderr
     report = json.loads((out / "report.json").read_text())
     status, ev = s.request("POST", "/api/evaluate", {"params": params})

@@ -5,6 +5,7 @@ console error and no request leaving the machine.  Skipped without chromium."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -151,7 +152,8 @@ def test_save_writes_a_file_geomgen_check_accepts(page, planter_server, tmp_path
     saved = planter_server.folder / "from-page.toml"
     assert tomllib.loads(saved.read_text())["arm"]["L3"] == 39.0
     run = subprocess.run([sys.executable, "-m", "geomgen", "check", str(saved), "--out", str(tmp_path / "out"),
-                          "--step", "10", "-q"], capture_output=True, text=True)
+                          "--step", "10", "-q"], capture_output=True, text=True,
+                         preexec_fn=lambda: os.nice(10))     # behind the page's timed redraws
     assert run.returncode == 0, run.stderr
     watch.assert_clean(planter_server.base)
 

@@ -9,6 +9,7 @@ terminates its process, which stops its sweep's workers on the way out.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import re
 import secrets
 import shutil
@@ -22,6 +23,9 @@ from pathlib import Path
 from typing import Any
 
 STATES = ("running", "done", "failed", "cancelled")
+NICE = 10
+"""How much lower a check runs than the server: a check in the background leaves the page's
+evaluations (each a fraction of a second) the cores first, so edits still redraw at once."""
 _SWEPT = re.compile(r"interference (\d+)/(\d+)")
 _STAGES = {"reading parameters": 0.01, "workshop routes and nesting": 0.03, "interference sweep": 0.05,
            "plots": 0.92, "report": 0.95, "report.html": 0.97}
@@ -45,6 +49,8 @@ def _run(text: str, name: str, conn: Connection) -> None:
     ("done", report) or ("failed", message) at the end."""
     signal.signal(signal.SIGTERM, _stop)
     signal.signal(signal.SIGINT, signal.SIG_IGN)            # the server stops its jobs itself
+    if hasattr(os, "nice"):
+        os.nice(NICE)                                       # the page's evaluations go first
     from geomgen import api
     from geomgen.params import ParamError
     tmp = Path(tempfile.mkdtemp(prefix="geomgen-check-"))
