@@ -13,6 +13,8 @@ import tomllib
 
 import pytest
 
+from conftest import TEMPLATES, Server
+
 RESOURCE_422 = "Failed to load resource: the server responded with a status of 422"
 
 
@@ -168,3 +170,24 @@ def test_an_edit_cancels_a_running_check(page, planter_server):
     page.wait_for_timeout(1_000)                  # no answer of the cancelled job fills the table
     assert page.locator("#interference tbody tr").count() == 0
     watch.assert_clean(planter_server.base)
+
+
+@pytest.mark.parametrize("name", ["pickup", "seedmeter"])
+def test_the_other_mechanisms_pages_draw_their_paths(browser, tmp_path, name):
+    params = tmp_path / f"{name}.toml"
+    params.write_text((TEMPLATES / f"{name}.toml").read_text())
+    server = Server(params)
+    try:
+        page = browser.new_page(viewport={"width": 1300, "height": 900})
+        watch = Watch(page)
+        page.goto(server.url)
+        page.wait_for_selector("#paths path.current", state="attached", timeout=30_000)
+        assert page.locator("#paths path.outline").count() >= 2          # the tray or the hopper
+        assert page.locator("#metrics tr[data-key]").count() > 10
+        assert page.text_content("#errors") == ""
+        if name == "pickup":                  # linkage.branch is one of 0, 1, -1: sent back as a number
+            assert page.locator('select[name="linkage.branch"]').count() == 1
+        watch.assert_clean(server.base)
+        page.close()
+    finally:
+        assert server.stop() == 0

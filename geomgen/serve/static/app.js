@@ -35,8 +35,9 @@
     let e;
     if (f.kind === "choice") {
       e = el("select");
-      for (const c of f.choices) e.appendChild(el("option", { value: c }, String(c)));
-      e.value = f.value;
+      for (const c of f.choices) e.appendChild(el("option", { value: String(c) }, String(c)));
+      e.value = String(f.value);
+      e.dataset.choices = JSON.stringify(f.choices);      // sent back as the schema's own values (0, not "0")
     } else if (f.kind === "bool") {
       e = el("input", { type: "checkbox" });
       e.checked = !!f.value;
@@ -89,7 +90,7 @@
       const kind = e.dataset.kind;
       let v;
       if (kind === "bool") v = e.checked;
-      else if (kind === "choice") v = e.value;
+      else if (kind === "choice") v = JSON.parse(e.dataset.choices).find((c) => String(c) === e.value);
       else if (kind === "numbers") v = e.value.split(",").map(number);
       else if (kind === "number" || kind === "integer") v = number(e.value);
       else v = e.value === "" ? undefined : e.value;
