@@ -39,6 +39,9 @@ from geomgen.serve.served import Served, SaveError
 
 MAX_BODY = 1_000_000
 """Largest request body, bytes."""
+DRAIN = 8 * MAX_BODY
+"""A body declared over ``MAX_BODY`` but at most this is read and dropped before the 413, so
+that a client still sending hears the answer; a larger one is cut off."""
 ANSWERS = 128
 """Evaluations kept, the most recent: an edit undone, or a kept combination shown again, is
 answered at once (an evaluation depends on its parameters alone)."""
@@ -99,6 +102,9 @@ async def _body(request: Request) -> dict[str, Any]:
     """
     length = request.headers.get("content-length")
     if length is not None and (not length.isdigit() or int(length) > MAX_BODY):
+        if length.isdigit() and int(length) <= DRAIN:
+            async for _ in request.stream():      # read and dropped, so the client hears the 413
+                pass
         raise BadRequest(413, f"the request body is over {MAX_BODY} bytes")
     chunks, size = [], 0
     async for chunk in request.stream():
