@@ -15,17 +15,10 @@ from geomgen.parts.solid import Part
 SHAFT_ZONE = "h6"
 
 
-def _pin_joint(name: str, parts: tuple[str, str], d: float, play: float, element: str) -> Joint:
-    """A revolute joint on a ground pin of ``d`` mm in a bore ``play`` mm wider (the template's)."""
-    fit = fits.nearest_clearance_fit(play, d, shaft_zone=SHAFT_ZONE)
-    bore, shaft = fit.split("/")
-    return Joint(name, parts, "revolute", element, (bore, shaft), d, d, fits.fit_clearance(bore, shaft, d),
-                 f"the ISO fit whose clearance holds the template's {play:g} mm bore play")
-
-
-def _press(name: str, parts: tuple[str, str], d: float, element: str) -> Joint:
-    return Joint(name, parts, "fixed", element, ("P7", SHAFT_ZONE), d, d, fits.fit_clearance("P7", SHAFT_ZONE, d),
-                 "pressed on ground rod")
+def _press(name: str, parts: tuple[str, str], d: float, why: str, seat: Seat) -> Joint:
+    """A shaft of ``d`` mm pressed (P7/h6) into its part's bore, its seat followed by the check."""
+    return Joint(name, parts, "fixed", "press fit", ("P7", SHAFT_ZONE), d, d, fits.fit_clearance("P7", SHAFT_ZONE, d),
+                 why, (seat,))
 
 
 def _zones(fit: str) -> tuple[str, str]:
@@ -72,9 +65,8 @@ def seedmeter_joints(p, n: int) -> tuple[Joint, ...]:
                       why="it closes the hopper's end"),
                 Joint(f"{side} sun shaft on the port plate", (s + "sun_shaft", s + "port_plate"), "fixed",
                       "3 x ISO 4762 M5 through the port plate into the shaft's end", why="the sun does not turn"),
-                Joint(f"{side} sun gear on the sun shaft", (s + "sun_gear", s + "sun_shaft"), "fixed", "press fit",
-                      ("P7", SHAFT_ZONE), d, d, fits.fit_clearance("P7", SHAFT_ZONE, d), "pressed on ground rod",
-                      (Seat(s + "sun_shaft", (0.0, 0.0), d / 2.0, s + "sun_gear", 0.0),)),
+                _press(f"{side} sun gear on the sun shaft", (s + "sun_gear", s + "sun_shaft"), d,
+                       "pressed on ground rod", Seat(s + "sun_shaft", (0.0, 0.0), d / 2.0, s + "sun_gear", 0.0)),
                 Joint(f"{side} carrier on the sun shaft", (s + "carrier_plate", s + "sun_shaft"), "revolute",
                       f"its bore on the sun shaft D{d:g} {SHAFT_ZONE}", run, d, d, c_run,
                       f"the ISO fit whose clearance holds carrier.fit_clearance = {cr.fit_clearance:g} mm",
@@ -82,9 +74,8 @@ def seedmeter_joints(p, n: int) -> tuple[Joint, ...]:
         for i in range(1, n + 1):
             m = f"manifold_{i}"
             seat = Seat(m, (0.0, 0.0), dm / 2.0, f"{s}planet_gear_{i}", 0.0)
-            out += [Joint(f"manifold {i} pressed into its {side} planet", (f"{s}planet_gear_{i}", m), "fixed",
-                          "press fit", ("P7", SHAFT_ZONE), dm, dm, fits.fit_clearance("P7", SHAFT_ZONE, dm),
-                          "the manifold tube is the planet's shaft", (seat,))]
+            out += [_press(f"manifold {i} pressed into its {side} planet", (f"{s}planet_gear_{i}", m), dm,
+                           "the manifold tube is the planet's shaft", seat)]
             if side == "left":
                 out.append(Joint(f"manifold {i} in the carriers", (m, s + "carrier_plate"), "revolute",
                                  f"the tube D{dm:g} in the carriers' bores", run_m, dm, dm, c_run_m,
@@ -99,8 +90,7 @@ def pickup_joints(pin_d: float, play: float, bolt_d: float, l1: float, l2: float
     """The pick-up's joints: the four pins pressed into the frame plate (O, A) and the arm (C, D),
     the crank and follower turning on them, the cylinders screwed to the arm, the clamp plates
     bolted to the finger's jaws and the pads bonded to them."""
-    fit = fits.nearest_clearance_fit(play, pin_d, shaft_zone="m6")
-    bore, shaft = fit.split("/")
+    bore, shaft = _zones(fits.nearest_clearance_fit(play, pin_d, shaft_zone="m6"))
     c_min = fits.fit_clearance(bore, shaft, pin_d)[0] / 1000.0
     press = fits.fit_clearance("H7", "m6", pin_d)
     r = pin_d / 2.0

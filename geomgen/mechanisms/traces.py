@@ -47,12 +47,10 @@ def planter_traces(assembly: Assembly, params: Any) -> Traces:
     return {"paths": paths, "outlines": outlines}
 
 
-def placed_hull(assembly: Assembly, name: str, phase_deg: float = 0.0) -> np.ndarray:
-    """The outline (m, 2) of part ``name`` seen along z at ``phase_deg``: the convex hull of
-    its placed vertices' (x, y), closed."""
-    part = next(p for p in assembly.parts if p.name == name)
-    m = assembly.motion(np.array([phase_deg]))[name].matrices()[0]
-    xy = (part.vertices @ m[:3, :3].T + m[:3, 3])[:, :2]
+def placed_hull(vertices: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """The outline (k, 2) seen along z of a part's ``vertices`` (n, 3) placed by the 4 x 4 matrix
+    ``m``: the convex hull of their (x, y), closed."""
+    xy = (vertices @ m[:3, :3].T + m[:3, 3])[:, :2]
     hull = shapely.MultiPoint(xy).convex_hull
     return np.asarray(hull.exterior.coords) if hull.geom_type == "Polygon" else np.asarray(hull.coords)
 
@@ -63,9 +61,11 @@ def pickup_traces(assembly: Assembly, params: Any) -> Traces:
     ph = np.linspace(0.0, assembly.cycle_deg, 721)
     poses = assembly.motion(ph)
     paths = {"effector": poses["finger_cylinder"].translate[:, :2]}
-    fixed = [p.name for p in assembly.parts if p.name.startswith(("tray", "baffle"))]
-    outlines = {name: placed_hull(assembly, name) for name in fixed}
-    outlines["gripped block at pick-up"] = placed_hull(assembly, "gripped_block")
+    outlines = {}
+    for part in assembly.parts:                 # at pick-up (phase 0): poses[...][0]
+        if part.name.startswith(("tray", "baffle")) or part.name == "gripped_block":
+            label = "gripped block at pick-up" if part.name == "gripped_block" else part.name
+            outlines[label] = placed_hull(part.vertices, poses[part.name].matrices()[0])
     return {"paths": paths, "outlines": outlines}
 
 

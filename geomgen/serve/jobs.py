@@ -149,10 +149,11 @@ class Jobs:
     def start(self, client: str, text: str, name: str) -> Job | None:
         """A new check of ``text`` for ``client``, cancelling the client's running one; None when
         ``limit`` checks of other clients are running."""
-        for job in self.running():
+        running = self.running()
+        for job in running:
             if job.client == client:
                 job.cancel()
-        if len(self.running()) >= self.limit:
+        if sum(job.state == "running" for job in running) >= self.limit:
             return None
         parent, child = self.ctx.Pipe(duplex=False)
         process = self.ctx.Process(target=_run, args=(text, name, child), name="geomgen-check")

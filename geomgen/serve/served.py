@@ -63,13 +63,14 @@ class Served:
         base = _flat(self.params.model_dump(mode="json"))
         return {k: v for k, v in _flat(data).items() if v is not None and base.get(k) != v}
 
-    def text_with(self, data: dict[str, Any]) -> str:
-        """The served file's text with every value ``data`` changes set in place.
+    def text_with(self, data: dict[str, Any], changed: dict[str, Any] | None = None) -> str:
+        """The served file's text with every value ``data`` changes (``changed``, when already
+        known from ``changes``) set in place.
 
         Raises:
             SaveError: the values cannot be written so that the text reads back as ``data``.
         """
-        changed = self.changes(data)
+        changed = self.changes(data) if changed is None else changed
         try:
             text = set_values(self.text, changed, NOTE, keep_comments=True) if changed else self.text
             again = parse_params(text, self.path.name).model_dump(mode="json")
@@ -98,7 +99,8 @@ class Served:
             raise SaveError(409, f"{name} is a link or a folder; choose another name")
         if target.resolve() == self.path and not overwrite:
             raise SaveError(409, f"{name} is the served file; send \"overwrite\": true to replace it")
-        text, changed = self.text_with(data), sorted(self.changes(data))
+        changes = self.changes(data)
+        text = self.text_with(data, changes)
         fd, tmp = tempfile.mkstemp(prefix=".geomgen-save-", suffix=".toml", dir=self.folder)
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
@@ -109,5 +111,5 @@ class Served:
             raise SaveError(507 if exc.errno == 28 else 403, f"cannot write {name}: {exc.strerror}") from None
         if target.resolve() == self.path:
             self.text, self.params = text, parse_params(text, self.path.name)
-        return {"path": name, "changed": changed}
+        return {"path": name, "changed": sorted(changes)}
 
