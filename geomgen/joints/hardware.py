@@ -13,6 +13,7 @@ import manifold3d as m3d
 import numpy as np
 
 from geomgen.joints.tables import Bearing, Bush, Screw
+from geomgen.memo import memo
 from geomgen.parts.shape import Prism, Rod, Shape, StockCut
 from geomgen.parts.solid import Part, cross_section, cylinder_z, part_from_manifold, to_manifold
 from geomgen.profiles.contour import Circle, PlateProfile, circle_contour
@@ -62,6 +63,7 @@ def shaft(name: str, d: float, z0: float, z1: float, *, tol: float, zone: str = 
                               thickness=0.0, color=STEEL, kind="shaft", shape=Shape((rod,)))
 
 
+@memo()
 def ring_solid(name: str, r_in: float, r_out: float, z0: float, height: float, *, tol: float, kind: str,
                color: tuple[float, float, float], catalogue: str = "", stock: StockCut | None = None,
                xy: tuple[float, float] = (0.0, 0.0)) -> Part:
@@ -107,6 +109,7 @@ def screw_length(s: Screw, grip: float, *, tapped: bool) -> float:
     raise ValueError(f"no ISO 4762 {s.thread} screw is {need:g} mm long or more")
 
 
+@memo()
 def screws(name: str, s: Screw, length: float, points: list[tuple[float, float]], z_head: float, *,
            tol: float, up: bool = True, grip: float | None = None) -> Part:
     """A set of ISO 4762 screws at ``points`` (mm), heads seated on z = z_head, shanks running down

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
+from geomgen.memo import by_identity
 from geomgen.parts.solid import Part
 from geomgen.strength import materials as mt
 from geomgen.strength.bearing import rating
@@ -96,8 +97,16 @@ def part_density(part: Part, material: str) -> tuple[float, str]:
 def mass_props(part: Part, material: str) -> MassProps:
     """The part's mass, centre and inertia from its mesh and its density (``part_density``)."""
     rho, source = part_density(part, material)
-    mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
+    volume, centre, izz_per_rho = _mesh_props(part.vertices, part.faces)
+    return MassProps(volume * rho * 1e-9, centre, izz_per_rho * rho * 1e-15, rho, source)
+
+
+@by_identity()
+def _mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
+    """(volume mm^3, centre (mm), I_zz about the centre per unit density mm^5) of a closed mesh,
+    kept for as long as the same arrays come back (a part rebuilt from unchanged inputs)."""
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
     volume = float(mesh.volume)
     centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
-    izz = float(mesh.moment_inertia[2, 2]) * rho * 1e-15 if volume > 0 else 0.0
-    return MassProps(volume * rho * 1e-9, (float(centre[0]), float(centre[1]), float(centre[2])), izz, rho, source)
+    izz = float(mesh.moment_inertia[2, 2]) if volume > 0 else 0.0
+    return volume, (float(centre[0]), float(centre[1]), float(centre[2])), izz

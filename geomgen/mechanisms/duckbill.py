@@ -20,7 +20,7 @@ from geomgen.kinematics import planter as kin
 from geomgen.kinematics.catch import catch
 from geomgen.params.errors import ParamError
 from geomgen.params.planter import PlanterParams
-from geomgen.parts.solid import Part, part_from_manifold, shape_manifold
+from geomgen.parts.solid import Part, shaped_part
 from geomgen.sheetmetal.channel import Jaw, flat_pattern, formed_shape, seat_height
 from geomgen.sheetmetal.cone import Frustum, formed
 from geomgen.sheetmetal.cone import flat_pattern as cone_pattern
@@ -82,9 +82,8 @@ def jaw_parts(p: PlanterParams, g: kin.ArmGeometry, shells: tuple[Jaw, Jaw], col
     for key, jaw, pivot, color in zip(("back_duckbill", "front_duckbill"), shells, (g.C, g.D), colors):
         local = _moved(jaw, pivot)
         shape = formed_shape(local)
-        part = part_from_manifold(key, shape_manifold(shape, tol), profile=flat_pattern(local, key),
-                                  thickness=p.duckbill.thickness, color=color, kind="duckbill", dxf=True,
-                                  shape=shape)
+        part = shaped_part(key, shape, tol, profile=flat_pattern(local, key), thickness=p.duckbill.thickness,
+                           color=color, kind="duckbill", dxf=True)
         out[key] = part
     return out
 
@@ -184,8 +183,8 @@ def funnel_part(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], co
     f = funnel(p, g, z)
     tol = p.output.tolerance
     shape = formed(f)
-    return part_from_manifold("funnel", shape_manifold(shape, tol), profile=cone_pattern(f, "funnel", tol),
-                              thickness=f.thickness, color=color, kind="funnel", dxf=True, shape=shape)
+    return shaped_part("funnel", shape, tol, profile=cone_pattern(f, "funnel", tol), thickness=f.thickness,
+                       color=color, kind="funnel", dxf=True)
 
 
 def catch_metrics(p: PlanterParams, g: kin.ArmGeometry, z: tuple[float, float], motion, omega: float) -> list[dict]:

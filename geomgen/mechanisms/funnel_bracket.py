@@ -29,7 +29,7 @@ from geomgen.joints.tables import Screw
 from geomgen.params.errors import GeometryError
 from geomgen.params.planter import PlanterParams
 from geomgen.parts.shape import Prism, Rod, Shape
-from geomgen.parts.solid import Part, part_from_manifold, shape_manifold
+from geomgen.parts.solid import Part, shaped_part
 from geomgen.profiles.contour import BendLine, Circle, Contour, PlateProfile
 from geomgen.sheetmetal.bends import bend_allowance
 from geomgen.sheetmetal.cone import Frustum
@@ -192,8 +192,8 @@ def flat_pattern(bp: BracketPlan) -> PlateProfile:
 def bracket_parts(bp: BracketPlan, tol: float, color) -> dict[str, Part]:
     """The strap (arm frame, formed, its flat pattern as its profile) and its screws."""
     shape = formed(bp)
-    strap = part_from_manifold("funnel_bracket", shape_manifold(shape, tol), profile=flat_pattern(bp),
-                               thickness=THICKNESS, color=color, kind="bracket", dxf=True, shape=shape)
+    strap = shaped_part("funnel_bracket", shape, tol, profile=flat_pattern(bp), thickness=THICKNESS, color=color,
+                        kind="bracket", dxf=True)
     screws = hardware.screws("funnel_bracket_screws", bp.screw, bp.length, bp.points, bp.z_face + THICKNESS,
                              tol=tol, grip=THICKNESS)
     return {"funnel_bracket": strap, "funnel_bracket_screws": screws}

@@ -20,6 +20,7 @@ from geomgen.loads.friction import joint_friction
 from geomgen.loads.motion import Kinematics, local_point, world_point
 from geomgen.loads.solver import Load
 from geomgen.mechanisms.assembly import Assembly
+from geomgen.memo import by_identity
 from geomgen.params.planter import PlanterParams
 
 DRIVE = "chain drive on the carrier's sprocket"
@@ -141,13 +142,23 @@ def closed_sections(assembly: Assembly, kin: Kinematics, k: int, depth_mm: float
     a turn behind arm 1)."""
     shells = [assembly.part(f"arm{k}/{s}_duckbill") for s in ("back", "front")]
     closed = int(np.argmin(np.abs(kin.phases_deg - 180.0 * (k - 1))))
+    angles = [float(kin.poses[1][s.name].rotate_z[closed]) for s in shells]
+    shifts = [(float(kin.poses[1][s.name].translate[closed, 0]), float(kin.poses[1][s.name].translate[closed, 1]))
+              for s in shells]
+    return _sections(shells[0].vertices, shells[0].faces, shells[1].vertices, shells[1].faces,
+                     tuple(angles), tuple(shifts), depth_mm, step)
+
+
+@by_identity(maxsize=16)
+def _sections(v0: np.ndarray, f0: np.ndarray, v1: np.ndarray, f1: np.ndarray, angles_deg: tuple[float, ...],
+              shifts: tuple[tuple[float, float], ...], depth_mm: float, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """``closed_sections`` of the two shells' meshes (vertices, faces) turned by ``angles_deg`` about z
+    and moved by ``shifts`` (mm): kept while the shells and their closed pose are unchanged."""
     meshes = []
-    for s in shells:
-        pose = kin.poses[1][s.name]
-        a = np.radians(pose.rotate_z[closed])
+    for v, f, angle, shift in zip((v0, v1), (f0, f1), angles_deg, shifts):
+        a = np.radians(angle)
         rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
-        meshes.append(trimesh.Trimesh(s.vertices @ rot.T + [pose.translate[closed, 0], pose.translate[closed, 1], 0.0],
-                                      s.faces, process=False))
+        meshes.append(trimesh.Trimesh(v @ rot.T + [shift[0], shift[1], 0.0], f, process=False))
     bottom = min(float(m.vertices[:, 1].min()) for m in meshes)
     heights = np.arange(0.0, depth_mm + step, step)
     # every plane at once, in one 2D frame for both shells (the same origin and normal)

@@ -8,6 +8,7 @@ from dataclasses import dataclass, replace
 import manifold3d as m3d
 import numpy as np
 
+from geomgen.memo import memo
 from geomgen.parts.shape import Primitive, Prism, Rod, Shape, prism_shape
 from geomgen.profiles.contour import PlateProfile, arc_segments, discretize
 
@@ -77,12 +78,19 @@ def _ccw(xy: np.ndarray) -> np.ndarray:
 
 def extrude_plate(name: str, profile: PlateProfile, thickness: float, *, tol: float,
                   color: tuple[float, float, float], kind: str, dxf: bool = True) -> Part:
-    """Extrude a plate profile to ``thickness`` (mm) along +z from z = 0.
+    """Extrude a plate profile to ``thickness`` (mm) along +z from z = 0 (kept for the next call
+    with an equal profile, ``geomgen.memo``).
 
     Raises:
         SolidError: the boolean or the extrusion failed, or the result is not a
             closed 2-manifold of positive volume.
     """
+    return replace(_extruded(name, profile, thickness, tol, color, kind, dxf), profile=profile)
+
+
+@memo()
+def _extruded(name: str, profile: PlateProfile, thickness: float, tol: float,
+              color: tuple[float, float, float], kind: str, dxf: bool) -> Part:
     cs = cross_section(profile, tol)
     if cs.is_empty() or cs.area() <= 0:
         raise SolidError(f"{name}: the 2D profile is empty (wrong winding or self-intersection)")
@@ -107,6 +115,19 @@ def part_from_manifold(name: str, solid: m3d.Manifold, *, profile: PlateProfile 
     return Part(name=name, vertices=np.ascontiguousarray(verts), faces=faces, profile=profile,
                 thickness=thickness, color=color, kind=kind, volume=float(solid.volume()),
                 dxf=dxf and profile is not None, shape=shape)
+
+
+@memo(maxsize=64)
+def shaped_part(name: str, shape: Shape, tol: float, *, profile: PlateProfile | None, thickness: float,
+                color: tuple[float, float, float], kind: str, dxf: bool = False) -> Part:
+    """The part whose solid is ``shape`` (``shape_manifold`` within ``tol``, mm), with ``shape`` as its
+    exact solid; kept for the next call with equal arguments (``geomgen.memo``).
+
+    Raises:
+        SolidError: the booleans give an invalid or empty solid.
+    """
+    return part_from_manifold(name, shape_manifold(shape, tol), profile=profile, thickness=thickness, color=color,
+                              kind=kind, dxf=dxf, shape=shape)
 
 
 def cylinder_z(radius: float, z0: float, z1: float, tol: float) -> m3d.Manifold:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+from geomgen.memo import memo
 from geomgen.params.errors import GeometryError
 from geomgen.profiles.gear import GearSpec, inv, radii
 
@@ -96,6 +97,7 @@ def overlap_area(g1: GearSpec, g2: GearSpec, a: float, turn2: float, tol: float)
     return _gear_polygon(g1, tol).intersection(p2).area
 
 
+@memo(maxsize=32)
 def measure_backlash(g1: GearSpec, g2: GearSpec, a: float, tol: float, *,
                      iterations: int = 40) -> float:
     """Circumferential backlash (mm, on gear 2's reference pitch circle) of the sampled outlines.

@@ -15,6 +15,7 @@ import numpy as np
 import shapely
 
 from geomgen.kinematics.seedmeter import needle_angles, planet_centres
+from geomgen.memo import memo
 from geomgen.profiles.shapes import contour_polygon, strip_of_disc
 
 
@@ -53,6 +54,7 @@ def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
     return shapely.union_all(shapely.buffer(lines, needle_radius, cap_style="flat"))
 
 
+@memo(maxsize=16)
 def hopper_section(*, R1: float, L: float, needle_radius: float, phi0_deg: float, Dc: float,
                    Hc: float, clearance: float, wall: float, tol: float, ratio: float = 2.0) -> HopperSection:
     """Shape the hopper to the needles' free space.
