@@ -143,4 +143,18 @@ def _least_squares(A: np.ndarray, rhs: np.ndarray) -> np.ndarray:
             return np.linalg.solve(A, rhs[:, :, None])[:, :, 0]
         except np.linalg.LinAlgError:
             pass
-    return np.einsum("nij,nj->ni", np.linalg.pinv(A), rhs)
+    return np.einsum("nij,nj->ni", _pinv(A), rhs)
+
+
+_LAST_PINV: list[tuple[np.ndarray, np.ndarray]] = []
+"""The last (A, pinv(A)): ``analyse`` solves the same links three times over (ideal, with the
+meshes' radial forces, with friction), changing only the loads."""
+
+
+def _pinv(A: np.ndarray) -> np.ndarray:
+    """The batched pseudo-inverse of A (n, r, u), kept for the next call with an equal A."""
+    if _LAST_PINV and _LAST_PINV[0][0].shape == A.shape and np.array_equal(_LAST_PINV[0][0], A):
+        return _LAST_PINV[0][1]
+    inv = np.linalg.pinv(A)
+    _LAST_PINV[:] = [(A.copy(), inv)]
+    return inv

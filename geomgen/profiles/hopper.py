@@ -39,19 +39,44 @@ class HopperSection:
     lowest_tip_y: float
 
 
-def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
-                 step_deg: float = 0.25, psi_range: tuple[float, float] = (0.0, 360.0),
-                 ratio: float = 2.0) -> shapely.Geometry:
-    """The x-y region one needle covers as its carrier angle runs over ``psi_range`` (deg).
-
-    Each pose is the needle as a flat-ended strip from the manifold axis to the tip.
-    """
+def _needle_lines(R1: float, L: float, phi0_deg: float, step_deg: float, psi_range: tuple[float, float],
+                  ratio: float) -> tuple[np.ndarray, np.ndarray]:
+    """(manifold axis (n, 2), tip (n, 2)) of one needle at every ``step_deg`` of ``psi_range`` (deg), mm."""
     psi = np.radians(np.arange(psi_range[0], psi_range[1] + step_deg / 2, step_deg))
     c = planet_centres(R1, psi)
     d = needle_angles(psi, phi0_deg, ratio)
-    tips = c + L * np.column_stack([np.cos(d), np.sin(d)])
-    lines = shapely.linestrings(np.stack([c, tips], axis=1))
-    return shapely.union_all(shapely.buffer(lines, needle_radius, cap_style="flat"))
+    return c, c + L * np.column_stack([np.cos(d), np.sin(d)])
+
+
+def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
+                 step_deg: float = 0.25, psi_range: tuple[float, float] = (0.0, 360.0),
+                 ratio: float = 2.0, grow: float = 0.0, within: shapely.Geometry | None = None) -> shapely.Geometry:
+    """The x-y region one needle covers as its carrier angle runs over ``psi_range`` (deg),
+    grown by ``grow`` (mm, round corners of 16 segments a quarter); with ``within``, only the
+    poses that reach into it (what the region is cut from).
+
+    Each pose is the needle as a flat-ended strip from the manifold axis to the tip.  The growth
+    is applied to each pose before the union: growing a union is the union of the grown poses
+    (a Minkowski sum distributes over a union), and a few hundred small outlines are grown far
+    faster than the union's long one.
+    """
+    c, tips = _needle_lines(R1, L, phi0_deg, step_deg, psi_range, ratio)
+    strips = shapely.buffer(shapely.linestrings(np.stack([c, tips], axis=1)), needle_radius, cap_style="flat")
+    if grow > 0.0:
+        strips = shapely.buffer(strips, grow, quad_segs=16)
+    if within is not None:
+        strips = strips[shapely.intersects(strips, within)]
+    return shapely.union_all(strips)
+
+
+def lowest_strip_point(R1: float, L: float, needle_radius: float, phi0_deg: float, *, step_deg: float = 0.25,
+                       psi_range: tuple[float, float] = (0.0, 180.0), ratio: float = 2.0) -> float:
+    """The lowest y (mm) of ``needle_sweep`` over ``psi_range``: the lowest corner of a pose's strip
+    (a strip's corners are its ends moved by the needle radius across it)."""
+    c, tips = _needle_lines(R1, L, phi0_deg, step_deg, psi_range, ratio)
+    u = tips - c
+    across = needle_radius * np.abs(u[:, 0]) / np.linalg.norm(u, axis=1)        # |normal_y| times r
+    return float((np.minimum(c[:, 1], tips[:, 1]) - across).min())
 
 
 @memo(maxsize=16)
@@ -64,13 +89,12 @@ def hopper_section(*, R1: float, L: float, needle_radius: float, phi0_deg: float
         phi0_deg: initial phase angle (eq. 6), deg.
         Dc: overall width (the disc's diameter), mm.  Hc: overall height, mm.
         clearance: gap kept from every needle, mm.  wall: floor thickness, mm.
-        tol: simplification tolerance of the swept outline, mm.
+        tol: chordal tolerance of the end plate's arcs, mm.
 
     Raises:
         ValueError: the hopper leaves no solid floor, or does not fit its own width.
     """
-    upper = needle_sweep(R1, L, needle_radius, phi0_deg, psi_range=(0.0, 180.0), ratio=ratio)
-    lowest_tip = float(upper.bounds[1])
+    lowest_tip = lowest_strip_point(R1, L, needle_radius, phi0_deg, ratio=ratio)
     floor_y = lowest_tip - clearance
     bottom_y = floor_y - wall
     top_y = bottom_y + Hc
@@ -78,8 +102,8 @@ def hopper_section(*, R1: float, L: float, needle_radius: float, phi0_deg: float
     if not -radius < bottom_y < top_y < radius:
         raise ValueError(f"a hopper {Hc:g} high from y = {bottom_y:.1f} does not fit a width of {Dc:g}")
     outline = contour_polygon(strip_of_disc(radius, bottom_y, top_y), tol)
-    sweep = needle_sweep(R1, L, needle_radius, phi0_deg, ratio=ratio).simplify(tol)
-    trough = outline.difference(sweep.buffer(clearance, quad_segs=16))
+    trough = outline.difference(needle_sweep(R1, L, needle_radius, phi0_deg, ratio=ratio, grow=clearance,
+                                             within=outline))
     if trough.geom_type == "MultiPolygon":
         trough = max(trough.geoms, key=lambda g: g.area)
     if trough.is_empty or trough.bounds[1] > bottom_y + 1e-6:

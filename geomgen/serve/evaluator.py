@@ -9,6 +9,8 @@ and the pool is replaced, so a stuck one costs nothing after its answer.
 from __future__ import annotations
 
 import asyncio
+import atexit
+import gc
 import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
@@ -22,7 +24,10 @@ class GaveUp(Exception):
 
 def _warm(path: str | None = None) -> None:
     """Import what every evaluation needs, and evaluate the served file once, so that the
-    worker's caches (the gears' tooth meshes) are filled before the first request: once per worker."""
+    worker's caches (``geomgen.memo``: the parts a nudged parameter leaves alone) are filled
+    before the first request: once per worker.  What is alive then stays alive, so it is frozen
+    out of the garbage collector's full passes (a sixth of a seed-meter evaluation otherwise),
+    and thawed as the worker exits."""
     from geomgen import api
     from geomgen.mechanisms import registry
     registry.mechanisms()
@@ -31,6 +36,9 @@ def _warm(path: str | None = None) -> None:
             api.evaluate(api.load(path))
         except api.ParamError:
             pass
+    gc.collect()
+    gc.freeze()
+    atexit.register(gc.unfreeze)
 
 
 def _noop() -> None:
