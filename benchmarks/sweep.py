@@ -13,7 +13,8 @@ For each template, in this one process:
 * ``geomgen generate`` end to end into a temporary folder.
 
 It prints the ratios: queries (fixed / certified, target >= 10), the largest difference
-of a pair's minimum clearance (target <= 0.01 mm), the sweep's wall time over its raw FCL
+of a pair's minimum clearance over the tolerance it is sought to
+(``tolerance.refine_tolerance``, target <= 1), the sweep's wall time over its raw FCL
 time (target <= 1.2: FCL, and shapely for the 2D queries) and the end-to-end time (target <= 2 s on 2 cores).
 No figure is
 asserted: timings vary run to run.
@@ -33,6 +34,7 @@ from geomgen.interference import narrow
 from geomgen.interference.bounds import lower_bound
 from geomgen.interference.grid import make_bodies, make_grid
 from geomgen.interference.sweep import _walk_range, sweep
+from geomgen.interference.tolerance import refine_statement, refine_tolerance
 from geomgen.params import load_params
 from geomgen.pipeline import build, run
 
@@ -102,8 +104,9 @@ def main() -> None:
                     # the fixed grid missed a collision between its samples (or found one we did not)
                     worst = f"{r.a} x {r.b}: collides {r.collides} here, {ref < 0} fixed"
                 continue
-            if r.min_clearance_mm - ref > diff:
-                diff, worst = r.min_clearance_mm - ref, f"{r.a} x {r.b}"
+            # the minimum is sought to refine_tolerance: a far pair's may lie that far above
+            if (r.min_clearance_mm - ref) / refine_tolerance(r.min_clearance_mm) > diff:
+                diff, worst = (r.min_clearance_mm - ref) / refine_tolerance(r.min_clearance_mm), f"{r.a} x {r.b}"
         with tempfile.TemporaryDirectory() as d:
             t1 = time.perf_counter()
             run(path, Path(d) / "out")
@@ -117,8 +120,8 @@ def main() -> None:
               f"fixed {theirs} ({fq.distance} distance, {fq.collide} collide), plain fixed {plain}")
         print(f"  query ratio            fixed / certified = {theirs / max(ours, 1):.1f}  "
               f"(plain / certified = {plain / max(ours, 1):.0f})   target >= 10")
-        print(f"  min clearance          certified exceeds fixed by at most {diff:.4f} mm ({worst or '-'})"
-              f"   target <= 0.01")
+        print(f"  min clearance          certified exceeds fixed by at most {diff:.2f} of the search's "
+              f"tolerance, {refine_statement()} ({worst or '-'})   target <= 1")
         print(f"  sweep wall time        {wall:.2f} s = {wall / max(q.narrow_seconds, 1e-9):.2f} x its raw query time "
               f"({q.narrow_seconds:.2f} s)   target <= 1.2;  fixed sweep {fwall:.2f} s "
               f"(= {fwall / max(wall, 1e-9):.1f} x certified)")

@@ -24,7 +24,7 @@ from geomgen.interference.bounds import boxes_hold, lower_bound, ring_bound, wor
 from geomgen.interference.grid import Grid
 from geomgen.interference.motion_bound import cumulative, furthest_node
 from geomgen.interference.narrow import Body, Queries
-from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, certified_goal
+from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, certified_goal, refine_tolerance
 from geomgen.mechanisms.assembly import PairSpec
 
 WALK_FRACTION = 0.5
@@ -502,8 +502,3 @@ def measure(pc: PairState, candidates: list[tuple[float, int]], limit: int | Non
         if weakest >= best - refine_tolerance(best):
             break
         best = min(best, pc.distance(i, containment=False))
-
-
-def refine_tolerance(clearance: float) -> float:
-    """How close (mm) the minimum of a pair with this clearance is refined."""
-    return ABS_TOL_MM if math.isfinite(clearance) else 0.0

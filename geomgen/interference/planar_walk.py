@@ -112,7 +112,7 @@ class Found:
         samples: (fine phase index, distance) pairs measured on the way, for the plots.
         intervals: intervals evaluated.  phases: fine phases evaluated.
         lows: the fine phases of the deepest dips of the 2D distance, deepest first.
-        complete: no interval may hold a distance more than ``ABS_TOL_MM`` below ``best``
+        complete: no interval may hold a distance more than ``AIM`` of the tolerance below ``best``
             (the search for it ended within ``REFINE_WORK``).
     """
 

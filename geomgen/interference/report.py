@@ -9,7 +9,7 @@ import numpy as np
 from geomgen.interference.narrow import Queries
 from geomgen.interference.result import PairResult
 from geomgen.interference.grid import FINE_DEG
-from geomgen.interference.tolerance import ABS_TOL_MM, certified_floor, statement
+from geomgen.interference.tolerance import certified_floor, refine_statement, statement
 
 FLOOR_EPS_MM = 1e-9
 """Rounding allowed when a certificate is compared with the floor the guarantee sets."""
@@ -89,7 +89,7 @@ def summary(results: list[PairResult], phases_deg: np.ndarray) -> dict:
         "stats": {"queries": total.as_dict(),
                   "phases_evaluated": int(sum(r.phases_evaluated for r in results)),
                   "certified_tolerance": tolerance_statement(),
-                  "refined_to_mm": ABS_TOL_MM,
+                  "refined_to": refine_statement(),
                   "fine_step_deg": FINE_DEG,
                   "certified_min_clearance_mm": min(certified, default=math.inf),
                   "all_clear_pairs_certified": not short,

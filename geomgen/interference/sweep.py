@@ -39,11 +39,11 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from geomgen.interference import narrow, planar, planar_walk, symmetry
-from geomgen.interference.advancement import PairState, refine, refine_tolerance, walk
+from geomgen.interference.advancement import PairState, refine, walk
 from geomgen.interference.grid import Grid, make_bodies, make_grid
 from geomgen.interference.narrow import Body
 from geomgen.interference.result import PairResult
-from geomgen.interference.tolerance import certified_floor
+from geomgen.interference.tolerance import certified_floor, refine_tolerance
 from geomgen.mechanisms.assembly import Assembly, PairSpec
 
 Progress = Callable[[str], None]

@@ -35,12 +35,26 @@ def certified_goal(clearance: float) -> float:
     return clearance - AIM * tolerance(clearance)
 
 
+def refine_tolerance(clearance: float) -> float:
+    """How closely (mm) the smallest clearance of a pair is searched for: ``AIM`` of the
+    tolerance, never finer than ``ABS_TOL_MM`` (a pair 30 mm apart is certified to 0.6 mm, so
+    its minimum is searched to 0.54 mm, not to 0.01 mm)."""
+    if not math.isfinite(clearance):
+        return 0.0
+    return max(ABS_TOL_MM, AIM * REL_TOL * clearance)
+
+
 def refine_goal(clearance: float) -> float:
     """Where the search for the smallest clearance may stop (mm): no interval's bound more
-    than ``AIM`` of ``ABS_TOL_MM`` below it."""
+    than ``AIM`` of the tolerance below it."""
     if not math.isfinite(clearance):
         return -math.inf
-    return clearance - AIM * ABS_TOL_MM
+    return clearance - AIM * tolerance(clearance)
+
+
+def refine_statement() -> str:
+    """How closely a clear pair's smallest clearance is searched for, in words."""
+    return f"max({ABS_TOL_MM:g} mm, {100 * AIM * REL_TOL:g} % of the clearance)"
 
 
 def statement() -> str:
