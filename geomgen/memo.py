@@ -34,12 +34,14 @@ def key_of(x: Any) -> Hashable:
     Raises:
         TypeError: a value of a type with no value key (a manifold, a callable).
     """
-    if x is None or isinstance(x, (bool, int, float, str, bytes)):
+    if isinstance(x, float):
+        return ("float", x.hex())                        # -0.0 is not 0.0: its results' zeros differ
+    if x is None or isinstance(x, (bool, int, str, bytes)):
         return (type(x).__name__, x)
     if isinstance(x, np.ndarray):
         return ("nd", x.shape, x.dtype.str, x.tobytes())
     if isinstance(x, np.generic):
-        return ("np", x.dtype.str, x.item())
+        return ("np", x.dtype.str, x.tobytes())
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
         return (type(x).__qualname__,
                 tuple(key_of(getattr(x, f.name)) for f in dataclasses.fields(x) if f.compare))

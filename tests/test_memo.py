@@ -31,6 +31,8 @@ def test_key_of_is_by_value() -> None:
     assert memo.key_of(a) != memo.key_of(_Thing(a.xy.astype(np.float32), "a"))
     assert memo.key_of((1, 2.0)) != memo.key_of([1, 2.0])
     assert memo.key_of(1) != memo.key_of(1.0)
+    assert memo.key_of(-0.0) != memo.key_of(0.0)                  # their results' zeros differ
+    assert memo.key_of(np.float64(2.5)) == memo.key_of(np.float64(2.5)) != memo.key_of(np.float32(2.5))
     with pytest.raises(TypeError):
         memo.key_of(object())
 
