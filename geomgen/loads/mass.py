@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from geomgen.memo import by_identity
+from geomgen.memo import memo
 from geomgen.parts.solid import Part
 from geomgen.strength import materials as mt
 from geomgen.strength.bearing import rating
@@ -101,10 +101,11 @@ def mass_props(part: Part, material: str) -> MassProps:
     return MassProps(volume * rho * 1e-9, centre, izz_per_rho * rho * 1e-15, rho, source)
 
 
-@by_identity()
+@memo(maxsize=512)
 def _mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
     """(volume mm^3, centre (mm), I_zz about the centre per unit density mm^5) of a closed mesh,
-    kept for as long as the same arrays come back (a part rebuilt from unchanged inputs)."""
+    kept by the mesh's value (a part rebuilt from unchanged inputs has the same bytes, whichever
+    builder made it; keying a mesh costs a tenth of weighing it)."""
     mesh = trimesh.Trimesh(vertices, faces, process=False)
     volume = float(mesh.volume)
     centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
