@@ -7,8 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import trimesh
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
 from geomgen.joints.model import FRAME
 from geomgen.joints.tables import chain
@@ -154,21 +153,45 @@ def _sections(v0: np.ndarray, f0: np.ndarray, v1: np.ndarray, f1: np.ndarray, an
               shifts: tuple[tuple[float, float], ...], depth_mm: float, step: float) -> tuple[np.ndarray, np.ndarray]:
     """``closed_sections`` of the two shells' meshes (vertices, faces) turned by ``angles_deg`` about z
     and moved by ``shifts`` (mm): kept while the shells and their closed pose are unchanged."""
-    meshes = []
-    for v, f, angle, shift in zip((v0, v1), (f0, f1), angles_deg, shifts):
+    placed = []
+    for v, angle, shift in zip((v0, v1), angles_deg, shifts):
         a = np.radians(angle)
         rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
-        meshes.append(trimesh.Trimesh(v @ rot.T + [shift[0], shift[1], 0.0], f, process=False))
-    bottom = min(float(m.vertices[:, 1].min()) for m in meshes)
+        placed.append(v @ rot.T + [shift[0], shift[1], 0.0])
+    bottom = min(float(v[:, 1].min()) for v in placed)
     heights = np.arange(0.0, depth_mm + step, step)
-    # every plane at once, in one 2D frame for both shells (the same origin and normal)
-    cuts = [trimesh.intersections.mesh_multiplane(m, plane_origin=[0.0, bottom, 0.0], plane_normal=[0.0, 1.0, 0.0],
-                                                  heights=heights)[0] for m in meshes]
+    # a closed section's hull is the hull of where the mesh's edges cross its plane
+    cuts = [edge_crossings(v, f, bottom, heights) for v, f in zip(placed, (f0, f1))]
+    xz = np.vstack([c[0] for c in cuts])
+    plane = np.concatenate([c[1] for c in cuts])
+    order = np.argsort(plane, kind="stable")
+    xz, plane = xz[order], plane[order]
+    bounds = np.searchsorted(plane, np.arange(len(heights) + 1))
     areas = np.zeros(len(heights))
     for i in range(1, len(heights)):
-        pts = [c[i].reshape(-1, 2) for c in cuts if len(c[i])]
-        if pts:
-            xz = np.vstack(pts)
-            if len(xz) >= 3 and np.ptp(xz[:, 0]) > 0 and np.ptp(xz[:, 1]) > 0:
-                areas[i] = ConvexHull(xz).volume
+        pts = xz[bounds[i]:bounds[i + 1]]
+        if len(pts) >= 3 and np.ptp(pts[:, 0]) > 0 and np.ptp(pts[:, 1]) > 0:
+            try:
+                areas[i] = ConvexHull(pts).volume
+            except QhullError:                          # the points lie on one line: no area
+                areas[i] = 0.0
     return heights, areas
+
+
+def edge_crossings(vertices: np.ndarray, faces: np.ndarray, y0: float, heights: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(points (p, 2) as (x, z) mm, plane index (p,)): where the edges of a mesh (vertices (n, 3) mm,
+    faces (k, 3)) meet the planes y = y0 + heights (mm, ascending), an edge lying in a plane by both
+    its ends."""
+    e = np.unique(np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1), axis=0)
+    ya, yb = vertices[e[:, 0], 1] - y0, vertices[e[:, 1], 1] - y0
+    first = np.searchsorted(heights, np.minimum(ya, yb), side="left")
+    n = np.maximum(np.searchsorted(heights, np.maximum(ya, yb), side="right") - first, 0)
+    edge = np.repeat(np.arange(len(e)), n)
+    plane = np.repeat(first - np.concatenate([[0], np.cumsum(n)[:-1]]), n) + np.arange(int(n.sum()))
+    da, db = ya[edge], yb[edge]
+    span = np.where(db != da, db - da, 1.0)
+    t = np.where(db != da, (heights[plane] - da) / span, 0.0)
+    a, b = vertices[e[edge, 0]], vertices[e[edge, 1]]
+    return (a + t[:, None] * (b - a))[:, [0, 2]], plane
+
