@@ -10,13 +10,14 @@ that very object is reused.
 Only pure functions are wrapped: the result depends on the arguments alone, and callers never
 change a result in place (the arrays of a kept result are made read-only, so one that tried
 would raise rather than corrupt the next call).  The caches are bounded (least recently used
-first out) and per process.
+first out), per process and safe to share between threads.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+import threading
 from collections import OrderedDict
 from typing import Any, Callable, Hashable, TypeVar
 
@@ -25,6 +26,8 @@ import numpy as np
 F = TypeVar("F", bound=Callable[..., Any])
 
 _CACHES: list[OrderedDict] = []
+_LOCK = threading.Lock()
+"""Guards every cache's bookkeeping (the builds run outside it): a worker may evaluate in threads."""
 
 
 def key_of(x: Any) -> Hashable:
@@ -79,13 +82,15 @@ def memo(maxsize: int = 256) -> Callable[[F], F]:
         @functools.wraps(fn)
         def inner(*args: Any, **kwargs: Any) -> Any:
             key = (key_of(args), key_of(kwargs))
-            if key in cache:
-                cache.move_to_end(key)
-                return cache[key]
+            with _LOCK:
+                if key in cache:
+                    cache.move_to_end(key)
+                    return cache[key]
             result = _frozen(fn(*args, **kwargs))
-            cache[key] = result
-            if len(cache) > maxsize:
-                cache.popitem(last=False)
+            with _LOCK:
+                cache[key] = result
+                if len(cache) > maxsize:
+                    cache.popitem(last=False)
             return result
         return inner  # type: ignore[return-value]
     return wrap
@@ -103,14 +108,16 @@ def by_identity(maxsize: int = 512) -> Callable[[F], F]:
         def inner(*args: Any) -> Any:
             arrays = tuple(a for a in args if isinstance(a, np.ndarray))
             key = tuple(("id", id(a)) if isinstance(a, np.ndarray) else key_of(a) for a in args)
-            held = cache.get(key)
-            if held is not None and all(a is b for a, b in zip(held[0], arrays)):
-                cache.move_to_end(key)
-                return held[1]
+            with _LOCK:
+                held = cache.get(key)
+                if held is not None and all(a is b for a, b in zip(held[0], arrays)):
+                    cache.move_to_end(key)
+                    return held[1]
             result = fn(*args)
-            cache[key] = (arrays, result)
-            if len(cache) > maxsize:
-                cache.popitem(last=False)
+            with _LOCK:
+                cache[key] = (arrays, result)
+                if len(cache) > maxsize:
+                    cache.popitem(last=False)
             return result
         return inner  # type: ignore[return-value]
     return wrap
@@ -118,5 +125,6 @@ def by_identity(maxsize: int = 512) -> Callable[[F], F]:
 
 def clear() -> None:
     """Empty every cache (tests that compare a cold build with a warm one)."""
-    for cache in _CACHES:
-        cache.clear()
+    with _LOCK:
+        for cache in _CACHES:
+            cache.clear()

@@ -153,8 +153,9 @@ meshes' radial forces, with friction), changing only the loads."""
 
 def _pinv(A: np.ndarray) -> np.ndarray:
     """The batched pseudo-inverse of A (n, r, u), kept for the next call with an equal A."""
-    if _LAST_PINV and _LAST_PINV[0][0].shape == A.shape and np.array_equal(_LAST_PINV[0][0], A):
-        return _LAST_PINV[0][1]
+    held = _LAST_PINV[0] if _LAST_PINV else None          # read once: another thread may replace it
+    if held is not None and held[0].shape == A.shape and np.array_equal(held[0], A):
+        return held[1]
     inv = np.linalg.pinv(A)
     _LAST_PINV[:] = [(A.copy(), inv)]
     return inv
