@@ -105,8 +105,9 @@ def main() -> None:
                     worst = f"{r.a} x {r.b}: collides {r.collides} here, {ref < 0} fixed"
                 continue
             # the minimum is sought to refine_tolerance: a far pair's may lie that far above
-            if (r.min_clearance_mm - ref) / refine_tolerance(r.min_clearance_mm) > diff:
-                diff, worst = (r.min_clearance_mm - ref) / refine_tolerance(r.min_clearance_mm), f"{r.a} x {r.b}"
+            over = (r.min_clearance_mm - ref) / refine_tolerance(r.min_clearance_mm)
+            if over > diff:
+                diff, worst = over, f"{r.a} x {r.b}"
         with tempfile.TemporaryDirectory() as d:
             t1 = time.perf_counter()
             run(path, Path(d) / "out")

@@ -4,8 +4,8 @@ A design page evaluates one parameter set after another, each a nudge of the las
 mechanism's parts do not depend on the value being dragged (changing the planting arm's L4
 rebuilds neither the gear train nor the cam).  ``memo`` keeps a builder's last results keyed by
 the *values* of its arguments, so a part whose inputs did not change is not meshed again, and
-``by_identity`` keeps a figure computed from an object (a mesh's mass properties) for as long as
-that very object is reused.
+``by_identity`` keeps a figure computed from large arrays (the beak's soil sections from its
+shells' meshes) for as long as those very arrays come back.
 
 Only pure functions are wrapped: the result depends on the arguments alone, and callers never
 change a result in place (the arrays of a kept result are made read-only, so one that tried

@@ -194,4 +194,3 @@ def edge_crossings(vertices: np.ndarray, faces: np.ndarray, y0: float, heights: 
     t = np.where(db != da, (heights[plane] - da) / span, 0.0)
     a, b = vertices[e[edge, 0]], vertices[e[edge, 1]]
     return (a + t[:, None] * (b - a))[:, [0, 2]], plane
-

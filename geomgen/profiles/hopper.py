@@ -57,8 +57,8 @@ def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
 
     Each pose is the needle as a flat-ended strip from the manifold axis to the tip.  The growth
     is applied to each pose before the union: growing a union is the union of the grown poses
-    (a Minkowski sum distributes over a union), and a few hundred small outlines are grown far
-    faster than the union's long one.
+    (a Minkowski sum distributes over a union), and 1441 small outlines are grown far faster
+    than the union's long one.
     """
     c, tips = _needle_lines(R1, L, phi0_deg, step_deg, psi_range, ratio)
     strips = shapely.buffer(shapely.linestrings(np.stack([c, tips], axis=1)), needle_radius, cap_style="flat")
