@@ -31,6 +31,7 @@ def bolt_circle(r: float, angles_deg: tuple[float, ...]) -> list[tuple[float, fl
     return [(r * math.cos(math.radians(a)), r * math.sin(math.radians(a))) for a in angles_deg]
 
 
+@memo(maxsize=64)
 def tapped(shaft: Part, s: Screw, points: list[tuple[float, float]] | tuple[tuple[float, float], ...], z0: float,
            z1: float, note: str, *, tol: float) -> Part:
     """``shaft`` (a stock rod's part) with holes of ``s``'s tap drill at ``points`` from z0 to z1
@@ -48,6 +49,7 @@ def tapped(shaft: Part, s: Screw, points: list[tuple[float, float]] | tuple[tupl
                               shape=Shape((replace(rod, stock=stock), *shaft.shape.add[1:]), (*shaft.shape.cut, *rods)))
 
 
+@memo()
 def shaft(name: str, d: float, z0: float, z1: float, *, tol: float, zone: str = "h6",
           xy: tuple[float, float] = (0.0, 0.0)) -> Part:
     """A shaft of diameter ``d`` from z0 to z1 at ``xy`` (mm), cut from ground rod of ``zone``.
@@ -144,6 +146,7 @@ def spacers(name: str, od: float, id_: float, points: list[tuple[float, float]],
                                     stock=stock, xy=p) for p in points])
 
 
+@memo(maxsize=64)
 def merged(name: str, parts: list[Part]) -> Part:
     """Several solids of one kind as one part (disjoint pins), their shapes united."""
     solid = m3d.Manifold.batch_boolean([m3d.Manifold(m3d.Mesh64(vert_properties=q.vertices.copy(),

@@ -12,7 +12,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
 
 @dataclass(frozen=True)
@@ -109,7 +108,7 @@ def self_crossing(path: np.ndarray) -> np.ndarray | None:
     """The point (2,) where a sampled path (n, 2) first crosses itself, or None (no loop).
 
     For each segment i, the first later segment j >= i + 2 it crosses (the first and the last
-    segment do not count as crossing); of those crossings, the lowest.  Shapely's tree finds the
+    segment do not count as crossing); of those crossings, the lowest.  A sweep along x finds the
     segments whose boxes touch; the crossing itself is the half-open test t, u in [0, 1).
     """
     p = path[:-1]
@@ -117,8 +116,7 @@ def self_crossing(path: np.ndarray) -> np.ndarray | None:
     n = len(p)
     if n < 3:
         return None
-    segments = shapely.linestrings(np.stack([path[:-1], path[1:]], axis=1))
-    i, j = shapely.STRtree(segments).query(segments, predicate="intersects")
+    i, j = _touching_boxes(path[:-1], path[1:])
     keep = (j >= i + 2) & ~((i == 0) & (j == n - 1))
     i, j = i[keep], j[keep]
     r, s = d[i], d[j]
@@ -136,6 +134,22 @@ def self_crossing(path: np.ndarray) -> np.ndarray | None:
     first = np.r_[True, i[1:] != i[:-1]]             # each segment's first crossing
     points = p[i[first]] + t[first][:, None] * d[i[first]]
     return points[int(np.argmin(points[:, 1]))]
+
+
+def _touching_boxes(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(i, j), i < j: every pair of segments a[k]-b[k] ((n, 2) each) whose bounding boxes touch
+    or overlap, found by sorting the boxes along x (a path's short segments meet few others)."""
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    order = np.argsort(lo[:, 0], kind="stable")
+    lo, hi = lo[order], hi[order]
+    n = len(order)
+    ends = np.searchsorted(lo[:, 0], hi[:, 0], side="right")          # later boxes starting in x reach
+    counts = np.maximum(ends - np.arange(n) - 1, 0)
+    first = np.repeat(np.arange(n), counts)
+    second = first + 1 + np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    meet = (lo[second, 1] <= hi[first, 1]) & (lo[first, 1] <= hi[second, 1])
+    i, j = order[first[meet]], order[second[meet]]
+    return np.minimum(i, j), np.maximum(i, j)
 
 
 def loop_height(path: np.ndarray) -> float:

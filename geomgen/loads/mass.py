@@ -13,10 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-import trimesh
-
-from geomgen.memo import memo
+from geomgen.parts.inertia import mesh_props
 from geomgen.parts.solid import Part
 from geomgen.strength import materials as mt
 from geomgen.strength.bearing import rating
@@ -97,17 +94,5 @@ def part_density(part: Part, material: str) -> tuple[float, str]:
 def mass_props(part: Part, material: str) -> MassProps:
     """The part's mass, centre and inertia from its mesh and its density (``part_density``)."""
     rho, source = part_density(part, material)
-    volume, centre, izz_per_rho = _mesh_props(part.vertices, part.faces)
+    volume, centre, izz_per_rho = mesh_props(part.vertices, part.faces)
     return MassProps(volume * rho * 1e-9, centre, izz_per_rho * rho * 1e-15, rho, source)
-
-
-@memo(maxsize=512)
-def _mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
-    """(volume mm^3, centre (mm), I_zz about the centre per unit density mm^5) of a closed mesh,
-    kept by the mesh's value (a part rebuilt from unchanged inputs has the same bytes, whichever
-    builder made it; keying a mesh costs a tenth of weighing it)."""
-    mesh = trimesh.Trimesh(vertices, faces, process=False)
-    volume = float(mesh.volume)
-    centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
-    izz = float(mesh.moment_inertia[2, 2]) if volume > 0 else 0.0
-    return volume, (float(centre[0]), float(centre[1]), float(centre[2])), izz

@@ -7,7 +7,7 @@ time (the phase runs uniformly over the cycle's period).  SI units throughout: m
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -32,6 +32,18 @@ class Kinematics:
     time_s: np.ndarray
     dt_dphase: float
     poses: tuple[dict[str, Poses], dict[str, Poses], dict[str, Poses]]
+    _kept: dict[tuple[str, str], tuple[np.ndarray, ...]] = field(default_factory=dict, init=False, repr=False,
+                                                                compare=False)
+
+    def _stacked(self, part: str) -> tuple[np.ndarray, ...]:
+        """(cos, sin, x, y), each (3, n): the part's turn and shift a step before, at and after
+        the frames, stacked once."""
+        key = ("stack", part)
+        if key not in self._kept:
+            ps = [p[part] for p in self.poses]
+            self._kept[key] = (np.stack([p.cos_sin[0] for p in ps]), np.stack([p.cos_sin[1] for p in ps]),
+                               np.stack([p.translate[:, 0] for p in ps]), np.stack([p.translate[:, 1] for p in ps]))
+        return self._kept[key]
 
     @property
     def h(self) -> float:
@@ -45,17 +57,28 @@ class Kinematics:
     def point(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> tuple[np.ndarray, ...]:
         """(position, velocity, acceleration), each (n, 2) in m, m/s, m/s^2, of a point fixed in
         ``part`` at ``local_mm`` (its frame, mm; (2,) or (n, 2) for a point that moves in it)."""
-        xs = [world_point(p[part], local_mm) * 1e-3 for p in self.poses]
+        c, s, tx, ty = self._stacked(part)
+        xy = np.asarray(local_mm, dtype=float)
+        x, y = (xy[0], xy[1]) if xy.ndim == 1 else (xy[:, 0], xy[:, 1])
+        xs = np.stack([c * x - s * y + tx, s * x + c * y + ty], axis=-1) * 1e-3     # (3, n, 2) m
         h = self.h
         return xs[1], (xs[2] - xs[0]) / (2 * h), (xs[2] - 2 * xs[1] + xs[0]) / h ** 2
 
     def angle(self, part: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(angle rad, angular velocity rad/s, angular acceleration rad/s^2) about z, each (n,)."""
-        a = [np.radians(p[part].rotate_z) for p in self.poses]
-        h = self.h
-        d1 = np.angle(np.exp(1j * (a[2] - a[0])))             # unwrapped across +-180 deg
-        d2 = np.angle(np.exp(1j * (a[2] - a[1]))) - np.angle(np.exp(1j * (a[1] - a[0])))
-        return a[1], d1 / (2 * h), d2 / h ** 2
+        """(angle rad, angular velocity rad/s, angular acceleration rad/s^2) about z, each (n,);
+        read-only, computed once per part."""
+        key = ("angle", part)
+        if key not in self._kept:
+            a = [np.radians(p[part].rotate_z) for p in self.poses]
+            h = self.h
+            d1 = np.angle(np.exp(1j * (a[2] - a[0])))             # unwrapped across +-180 deg
+            d2 = np.angle(np.exp(1j * (a[2] - a[1]))) - np.angle(np.exp(1j * (a[1] - a[0])))
+            out = (a[1], d1 / (2 * h), d2 / h ** 2)
+            for v in out:
+                v.flags.writeable = False
+            self._kept[key] = out
+        a1, w, alpha = self._kept[key]
+        return a1, w, alpha
 
     def relative(self, part: str, of: str, local_mm: tuple[float, float], k: int = 1) -> np.ndarray:
         """(n, 2) mm: a point of ``part`` (its frame) in the frame of ``of`` at the frames

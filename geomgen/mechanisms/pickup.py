@@ -33,6 +33,7 @@ from geomgen.mechanisms.pickup_clamp import clamp_goal, clamp_metrics
 from geomgen.mechanisms.pickup_cycle import check_linkage, four_bar, segments, stage_values
 from geomgen.mechanisms.pickup_metrics import pickup_metrics
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.memo import memo
 from geomgen.mechanisms import pickup_loads
 from geomgen.mechanisms.registry import Mechanism, Plot, register
 from geomgen.mechanisms.traces import pickup_traces
@@ -57,6 +58,12 @@ def _box(lo: tuple[float, float, float], hi: tuple[float, float, float]) -> m3d.
 
 def _solid(name: str, m: m3d.Manifold, color, kind: str) -> Part:
     return part_from_manifold(name, m, profile=None, thickness=0.0, color=color, kind=kind)
+
+
+@memo(maxsize=32)
+def _box_solid(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float], color, kind: str) -> Part:
+    """A box lo..hi (mm) as a part with no exact shape (the tray)."""
+    return _solid(name, _box(lo, hi), color, kind)
 
 
 def _box_part(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float], color, kind: str,
@@ -237,7 +244,12 @@ def _effector_parts(p: PickupParams, lay: Layout) -> list[Part]:
 
 def _block(name: str, p: PickupParams, y0: float, z: float) -> Part:
     """A substrate block from y0 along +y with its stem, centred on z (mm)."""
-    e, stem = p.block.edge, p.block.stem
+    return _block_part(name, p.block.edge, p.block.stem, y0, z)
+
+
+@memo(maxsize=64)
+def _block_part(name: str, e: float, stem: float, y0: float, z: float) -> Part:
+    """A block of edge ``e`` from y0 along +y with a stem ``stem`` long, centred on z (mm)."""
     m = _box((-e / 2, y0, z - e / 2), (e / 2, y0 + e, z + e / 2)) + \
         m3d.Manifold.cylinder(stem, STEM_R, STEM_R, STEM_SEGMENTS).rotate((90.0, 0.0, 0.0)).translate(
             (0.0, y0 + e + stem, z))
@@ -248,8 +260,8 @@ def _tray_parts(p: PickupParams, lay: Layout) -> tuple[list[Part], list[str]]:
     """The gripped block, and the tray at pick-up with its neighbouring blocks and baffles;
     returns the parts and the names of those fixed with the tray."""
     zc, y_s, pitch = lay.zc, lay.y_s, p.block.pitch
-    tray = _solid("tray", _box((-TRAY_HALF_X, y_s - TRAY_T, zc - TRAY_HALF_Z), (TRAY_HALF_X, y_s, zc + TRAY_HALF_Z)),
-                  TRAY_COLOR, "tray")
+    tray = _box_solid("tray", (-TRAY_HALF_X, y_s - TRAY_T, zc - TRAY_HALF_Z), (TRAY_HALF_X, y_s, zc + TRAY_HALF_Z),
+                      TRAY_COLOR, "tray")
     neighbours = [_block(f"tray_block_{'p' if k > 0 else 'm'}{abs(k)}", p, y_s, zc + k * pitch)
                   for k in (-2, -1, 1, 2)]
     baffles = [baffle(f"baffle_{side}", (-BAFFLE_HALF_X, y_s, zc + sgn * pitch / 2 - BAFFLE_T / 2),

@@ -35,6 +35,7 @@ from geomgen.mechanisms.assembly import Poses
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
 from geomgen.parts.shape import Prism, Rod, Shape, translated
+from geomgen.memo import memo
 from geomgen.parts.solid import Part, cross_section, cylinder_x, extrude_plate, part_from_manifold
 from geomgen.profiles.contour import Circle, PlateProfile
 from geomgen.profiles.shapes import polygon_contours
@@ -261,7 +262,8 @@ def _disc_profile(r_out: float, r_bore: float, neck: tuple[float, float, float] 
     return PlateProfile(outer, circles=(Circle(0.0, 0.0, r_bore),), label="")
 
 
-def cylinder_parts(d: Drive, *, play: float, tol: float) -> list[Part]:
+@memo(maxsize=32)
+def cylinder_parts(d: Drive, *, play: float, tol: float) -> tuple[Part, Part]:
     """Cylinder I's barrel (its rear clevis at P, the axis along its +x) and its rod with the rod end
     (the rod end's pin at the origin, the rod running back along -x), each bought and in its own
     frame; the axis lies at z = ``zc``.  The rear clevis's bore is CD + ``play``; the barrel's envelope
@@ -291,7 +293,7 @@ def cylinder_parts(d: Drive, *, play: float, tol: float) -> list[Part]:
                                 shape=Shape((Prism(end_prof, zc - e.B / 2.0, e.B),
                                              Rod(shank_r, (-e.h, 0.0, zc), (-e.d2 / 2.0 + 1.0, 0.0, zc)),
                                              Rod(c.MM / 2.0, (rod_tail, 0.0, zc), (-e.h, 0.0, zc)))))
-    return [replace(b_part, catalogue=c.designation(s)), replace(r_part, catalogue=e.designation)]
+    return replace(b_part, catalogue=c.designation(s)), replace(r_part, catalogue=e.designation)
 
 
 def bracket_dir(d: Drive) -> np.ndarray:

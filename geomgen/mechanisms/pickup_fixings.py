@@ -19,6 +19,7 @@ from geomgen.joints import hardware, tables
 from geomgen.joints.select import pick_screw
 from geomgen.params.errors import GeometryError
 from geomgen.parts.shape import Box, Rod, Shape, transformed
+from geomgen.memo import memo
 from geomgen.parts.solid import Part, cylinder_z, part_from_manifold
 from geomgen.profiles.contour import Circle
 
@@ -141,6 +142,7 @@ def screw_text(count: int, s: tables.Screw, length: float, through: str, into: s
            f"into {into}"
 
 
+@memo(maxsize=32)
 def tapped_box(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float], s: tables.Screw,
                points: list[tuple[float, float]], z0: float, z1: float, *, tol: float, color, kind: str,
                catalogue: str) -> Part:

@@ -24,6 +24,7 @@ from geomgen.mechanisms.pickup_drive import Drive, bracket, bracket_screw_points
 from geomgen.mechanisms.pickup_fixings import TAB_T, Z_TO_X, Z_TO_Y, Fixings, arm_points, clearance_holes, \
     frame_plate_points, screw_text, screws_to, turned
 from geomgen.parts.shape import Box, Rod, Shape
+from geomgen.memo import memo
 from geomgen.parts.solid import Part, cylinder_z, part_from_manifold
 
 FRAME_SCREWS, BRACKET_SCREWS, ARM_SCREWS = "frame_plate_screws", "cylinder_bracket_screws", "cylinder_II_screws"
@@ -61,8 +62,9 @@ def baffle_holes(lo: tuple[float, float, float], hi: tuple[float, float, float],
     return [(lo[0] + tab / 2.0, (z0 + z1) / 2.0), (hi[0] - tab / 2.0, (z0 + z1) / 2.0)]
 
 
+@memo(maxsize=32)
 def baffle(name: str, lo: tuple[float, float, float], hi: tuple[float, float, float], s: tables.Screw, sgn: float,
-           color, tol: float) -> tuple[Part, list[tuple[float, float]]]:
+           color, tol: float) -> tuple[Part, tuple[tuple[float, float], ...]]:
     """A baffle wall (box lo..hi, tray frame, mm) with a screw tab on its outer side at each end,
     ``TAB_T`` thick on the tray, holed for ``s``; returns it and the tabs' hole centres (x, z)."""
     tab, z0, z1 = _tab(lo, hi, s, sgn)
@@ -77,7 +79,7 @@ def baffle(name: str, lo: tuple[float, float, float], hi: tuple[float, float, fl
         solid = solid - hole.translate((x, lo[1], z))
     part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=color, kind="baffle",
                               shape=Shape(tuple(boxes), tuple(cuts)))
-    return part, holes
+    return part, tuple(holes)
 
 
 def kit_parts(drive: Drive, fix: Fixings, *, link_t: float, z_link: float, z_arm: float,

@@ -31,6 +31,7 @@ from geomgen.mechanisms.seedmeter_metrics import seedmeter_metrics, speed_ratio_
 from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
 from geomgen.mechanisms import seedmeter_loads
 from geomgen.mechanisms.registry import Mechanism, Plot, register
+from geomgen.memo import memo
 from geomgen.mechanisms.traces import seedmeter_traces
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
@@ -300,15 +301,24 @@ def _manifolds(p: SeedMeterParams, zl: dict[str, tuple[float, float]]) -> dict[i
                                     needle_z=needle_z(p, parity), L=nd.L, d_bore=nd.d_bore, needle_wall=nd.wall,
                                     cap=nd.cap, D_x=nd.D_x)
         try:
-            solid = needle_manifold(**dims, tol=tol)
+            out[parity] = _manifold_part(tol, **dims)
         except ValueError as exc:
             raise GeometryError(str(exc), key="needles.L") from None
-        out[parity] = part_from_manifold("manifold", solid, profile=None, thickness=0.0, color=MANIFOLD_COLOR,
-                                         kind="manifold", shape=needle_manifold_shape(**dims))
         if not nd.stagger:
             out[2] = out[1]
             break
     return out
+
+
+@memo(maxsize=8)
+def _manifold_part(tol: float, **dims: Any) -> Part:
+    """One needle manifold of ``dims`` (``needle_manifold``'s, mm) as a part with its exact shape.
+
+    Raises:
+        ValueError: the needles do not fit the manifold.
+    """
+    return part_from_manifold("manifold", needle_manifold(**dims, tol=tol), profile=None, thickness=0.0,
+                              color=MANIFOLD_COLOR, kind="manifold", shape=needle_manifold_shape(**dims))
 
 
 def _named_parts(n: int, plates: dict[str, Part], manifolds: dict[int, Part]) -> list[Part]:

@@ -18,13 +18,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import trimesh
 
 from geomgen.kinematics import follower
 from geomgen.kinematics.cam import CamCycle, lift
 from geomgen.kinematics import planter as kin
 from geomgen.params.errors import ParamError
 from geomgen.params.planter import PlanterParams
+from geomgen.parts.inertia import mesh_props
 from geomgen.parts.solid import Part
 from geomgen.strength import materials as materials_table
 
@@ -55,11 +55,11 @@ def group(parts: list[Part], materials: dict[str, str]) -> follower.Group:
     mass = inertia = 0.0
     moment = np.zeros(2)
     for part in parts:
-        mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
+        volume, at, izz_per_rho = mesh_props(part.vertices, part.faces)
         rho = materials_table.density(materials[part.kind])
-        m = float(mesh.volume) * rho * 1e-9
-        c = np.asarray(mesh.center_mass, dtype=float)
-        izz = float(mesh.moment_inertia[2, 2]) * rho * 1e-15 + m * float(c[0] ** 2 + c[1] ** 2) * 1e-6
+        m = volume * rho * 1e-9
+        c = np.asarray(at, dtype=float)
+        izz = izz_per_rho * rho * 1e-15 + m * float(c[0] ** 2 + c[1] ** 2) * 1e-6
         mass, inertia, moment = mass + m, inertia + izz, moment + m * c[:2]
     centre = moment / mass if mass > 0 else moment
     return follower.Group(mass, inertia, (float(centre[0]), float(centre[1])))

@@ -1,0 +1,25 @@
+"""A closed mesh's volume, centre of mass and moment of inertia (per unit density).
+
+Both the spring's sizing (``mechanisms.spring``) and the loads (``loads.mass``) weigh parts by
+their meshes; this is the one place that does, kept by the mesh's value, so a part rebuilt from
+unchanged inputs (the same bytes, whichever builder made it) is not weighed again.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import trimesh
+
+from geomgen.memo import memo
+
+
+@memo(maxsize=512)
+def mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
+    """(volume mm^3, centre (x, y, z) mm, I_zz about the centre per unit density mm^5) of the
+    closed mesh ``vertices`` (n, 3) mm, ``faces`` (m, 3); zero centre and inertia if it has no
+    volume.  Keying a mesh costs about a tenth of weighing it."""
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    volume = float(mesh.volume)
+    centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
+    izz = float(mesh.moment_inertia[2, 2]) if volume > 0 else 0.0
+    return volume, (float(centre[0]), float(centre[1]), float(centre[2])), izz
