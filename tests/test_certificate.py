@@ -7,6 +7,7 @@ import math
 import os
 import subprocess
 import sys
+from dataclasses import replace
 
 import manifold3d as m3d
 import numpy as np
@@ -187,9 +188,16 @@ def test_pairs_over_a_window_say_so(planter_out, tmp_path):
 
 
 def test_the_worker_count_does_not_change_the_verdicts(seedmeter_assembly):
+    # every colliding needle pair and every fourth of the others (of several kinds): enough for
+    # two workers to split them, at a quarter of the whole sweep's time
+    pairs = tuple(pr for i, pr in enumerate(seedmeter_assembly.pairs)
+                  if i % 4 == 0 or (pr.a.startswith("manifold") and pr.b.startswith("manifold")))
+    some = replace(seedmeter_assembly, pairs=pairs)
     phases = np.arange(0.0, 360.0, 5.0)
-    one = sweep(seedmeter_assembly, phases, workers=1)
-    two = sweep(seedmeter_assembly, phases, workers=2)
+    one = sweep(some, phases, workers=1)
+    two = sweep(some, phases, workers=2)
+    assert len(one) == len(pairs) > 40 and sum(r.collides for r in one) == 4
+    assert len({pr.kind for pr in pairs}) > 1
     for r1, r2 in zip(one, two):
         assert (r1.a, r1.b, r1.collides, r1.colliding_ranges_deg) == (r2.a, r2.b, r2.collides, r2.colliding_ranges_deg)
         assert r1.min_clearance_mm == r2.min_clearance_mm and r1.certified_min_mm == r2.certified_min_mm
