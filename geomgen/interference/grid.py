@@ -12,7 +12,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from geomgen.interference import narrow, planar, planar_walk, symmetry
+from geomgen.interference import narrow, planar, planar_walk, revolution, symmetry
 from geomgen.interference.bounds import slab_boxes, slab_corners, world_boxes
 from geomgen.interference.motion_bound import bounding_circle, chords, segment_bounds
 from geomgen.interference.narrow import Body
@@ -66,6 +66,7 @@ class Grid:
     _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
     _models: dict[tuple[int, int, float, float, bool], planar_walk.Model | None] = field(default_factory=dict)
     _still: dict[str, bool] = field(default_factory=dict)
+    _rz: dict[tuple, np.ndarray] = field(default_factory=dict)
 
     def model(self, a: Body, b: Body, dz: float, band: float, *, convex: bool = False) -> planar_walk.Model | None:
         """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
@@ -90,6 +91,23 @@ class Grid:
                                                                     moving_is_a=True, exact=False)
             self._models[key] = m
         return self._models[key]
+
+    def revolution_bound(self, a: Body, b: Body, target: float, cell: float) -> float | None:
+        """A lower bound (mm) on the distance of parts a and b's surfaces at every phase, where b
+        only turns about one axis fixed in both (``revolution``: reaching ``target`` with boxes
+        merged ``cell`` mm wide, where it can), else None."""
+        pa, pb = self.poses[a.part.name], self.poses[b.part.name]
+        axes = revolution.fixed_axis(pa, pb)
+        if axes is None:
+            return None
+        dz = float(pb.translate[0, 2] - pa.translate[0, 2])               # b's z in a's frame
+        images = []
+        for body, axis, shift in ((a, axes[0], 0.0), (b, axes[1], dz)):
+            key = (id(body.part.vertices), *np.round(axis, 9).tolist(), round(shift, 9))
+            if key not in self._rz:
+                self._rz[key] = revolution.rz_boxes(body.part.vertices, body.part.faces, axis, shift)
+            images.append(self._rz[key])
+        return revolution.image_bound(images[0], images[1], target, cell)
 
     def motion2d(self, moving: str, fixed: str) -> Motion2D:
         """Part ``moving``'s placement in part ``fixed``'s frame at every fine phase."""

@@ -210,6 +210,9 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
         if d - pc.z_floor <= refine_tolerance(d):
             return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
                               certified_min_mm=min(pc.z_floor, d), queries=pc.q, phases_evaluated=pc.evaluated())
+    turned = _turned(pair, pc, grid, w0, w1)
+    if turned is not None:
+        return turned
     flat = _planar(pair, pc, grid, w0, w1)
     if flat is not None:
         return flat
@@ -229,6 +232,37 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
             certified = min(max(certified, walked[0].certified), pc.exact[best])
     return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                       certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
+
+
+TURN_NODES = 40
+"""A pair is tried as a turn about a fixed axis (``revolution``) where the motion bound would
+need more than about this many nodes to certify it."""
+
+
+def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> PairResult | None:
+    """The verdict on two parts of which one only turns about an axis fixed in the other, where
+    their images about it (``revolution``) certify the distance measured where their boxes are
+    nearest; else None, with that bound kept as the pair's floor for the walks.  Tried only
+    where the walk would be long: a turn seen from far off, against the tolerance."""
+    if pc.moving_z or pair.kind == "mesh":
+        return None
+    nearest = min(range(w0, w1 + 1, grid.k), key=lambda i: (pc.bound(i), i))
+    near = pc.bound(nearest)
+    moved = float(grid.motion_bound(pair.a, pair.b)[w0:w1].sum())
+    if near <= 0.0 or moved < TURN_NODES * refine_tolerance(near):
+        return None
+    d = pc.distance(nearest)                 # 0 where one part is inside the other: then at every phase
+    if d <= 0.0:
+        return None
+    goal = d - refine_tolerance(d)
+    bound = grid.revolution_bound(pc.a, pc.b, goal, refine_tolerance(d) / 8.0)
+    if bound is None or bound <= 0.0:
+        return None
+    pc.floor = max(pc.floor, bound)
+    if bound < goal:
+        return None
+    return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
+                      certified_min_mm=min(bound, d), queries=pc.q, phases_evaluated=pc.evaluated())
 
 
 PROJECTION_MATCH_MM = 0.001

@@ -1,0 +1,109 @@
+"""A lower bound on two parts' distance at every angle of a turn about one fixed axis.
+
+Where part b, seen from part a, only turns about one axis fixed in both (a planet on its
+carrier, a carrier in its housing, a sprocket's screws against the housing) and their z offset
+is fixed, the distance between them is never less than the distance between their images in
+the (r, z) half-plane, r being the distance from that axis: two points at (r1, z1) and (r2, z2)
+come nearest, over every turn of one about the axis, at hypot(r1 - r2, z1 - z2).  Each
+triangle's image lies in a box, from its least distance to the axis to its farthest vertex
+and over its z range; the nearest two boxes of the two parts bound the distance of their
+surfaces at every phase.  Where that bound is positive the surfaces never meet, so one part
+is inside the other at every phase or at none: one distance query answers which.
+
+Pure numpy and shapely on a part's own mesh; nothing here queries FCL.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from geomgen.mechanisms.assembly import Poses
+
+AXIS_TOL_MM = 1e-7
+"""How far (mm) a pose may be from a turn about the fitted axis for the motion to count as one."""
+PAD_MM = 1e-6
+"""Each image box is grown by this much (mm), so that rounding can only lower the bound."""
+FIT_PHASES = 64
+"""Phases the axis is fitted at (it is then checked at every phase)."""
+
+
+def fixed_axis(pa: Poses, pb: Poses) -> tuple[np.ndarray, np.ndarray] | None:
+    """The axis (x, y) in a's frame and in b's (mm, each (2,)) about which b turns as seen from a
+    over the poses given (each over the same n phases), or None where b's motion seen from a is
+    not such a turn or their z offset changes."""
+    dz = pa.translate[:, 2] - pb.translate[:, 2]
+    if float(np.ptp(dz)) > AXIS_TOL_MM:
+        return None
+    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
+    d = pb.translate[:, :2] - pa.translate[:, :2]
+    t = np.column_stack([ca * d[:, 0] + sa * d[:, 1], -sa * d[:, 0] + ca * d[:, 1]])   # b's origin in a
+    c = ca * cb + sa * sb                                          # b's turn seen from a: cos, sin
+    s = ca * sb - sa * cb
+    # c_a - R(phi) c_b = t at every phase: fitted at up to FIT_PHASES of them, then checked at all
+    pick = np.unique(np.linspace(0, len(c) - 1, min(len(c), FIT_PHASES)).astype(int))
+    m = np.zeros((2 * len(pick), 4))
+    m[0::2, 0], m[0::2, 2], m[0::2, 3] = 1.0, -c[pick], s[pick]
+    m[1::2, 1], m[1::2, 2], m[1::2, 3] = 1.0, -s[pick], -c[pick]
+    x = np.linalg.lstsq(m, t[pick].reshape(-1), rcond=None)[0]
+    if not np.all(np.isfinite(x)):
+        return None
+    ra = x[0] - (c * x[2] - s * x[3]) - t[:, 0]
+    rb = x[1] - (s * x[2] + c * x[3]) - t[:, 1]
+    if max(float(np.abs(ra).max(initial=0.0)), float(np.abs(rb).max(initial=0.0))) > AXIS_TOL_MM:
+        return None
+    return x[:2], x[2:]
+
+
+def rz_boxes(vertices: np.ndarray, faces: np.ndarray, axis: np.ndarray, dz: float = 0.0) -> np.ndarray:
+    """(m, 4) boxes (r_min, z_min, r_max, z_max), mm, each holding the image of one triangle of
+    the mesh ``vertices`` (n, 3), ``faces`` (m, 3) in the (r, z) half-plane about the vertical
+    axis through ``axis`` (2,), its z moved by ``dz``, each grown by ``PAD_MM``."""
+    tri = np.asarray(vertices, dtype=float)[np.asarray(faces)]        # (m, 3, 3)
+    p = tri[:, :, :2] - np.asarray(axis, dtype=float)                   # (m, 3, 2) from the axis
+    r_max = np.sqrt((p ** 2).sum(axis=2)).max(axis=1)
+    q = np.roll(p, -1, axis=1)
+    e = q - p                                                           # edges
+    den = (e ** 2).sum(axis=2)
+    u = np.clip(np.where(den > 0, -(p * e).sum(axis=2) / np.where(den > 0, den, 1.0), 0.0), 0.0, 1.0)
+    edge = np.sqrt(((p + u[:, :, None] * e) ** 2).sum(axis=2)).min(axis=1)
+    cross = p[:, :, 0] * e[:, :, 1] - p[:, :, 1] * e[:, :, 0]          # the axis's side of each edge
+    inside = np.all(cross >= 0.0, axis=1) | np.all(cross <= 0.0, axis=1)
+    r_min = np.where(inside, 0.0, edge)
+    z = tri[:, :, 2] + dz
+    return np.column_stack([r_min - PAD_MM, z.min(axis=1) - PAD_MM,
+                            r_max + PAD_MM, z.max(axis=1) + PAD_MM])
+
+
+def merged(boxes: np.ndarray, cell: float) -> np.ndarray:
+    """(k, 4) boxes each holding the boxes (m, 4) (``rz_boxes``) whose centres share a square
+    ``cell`` mm wide: fewer boxes, their distances lowered by about a cell at most."""
+    if cell <= 0.0:
+        raise ValueError("the cell must be wider than 0 mm")
+    centre = np.column_stack([boxes[:, 0] + boxes[:, 2], boxes[:, 1] + boxes[:, 3]]) / 2.0
+    _, group = np.unique(np.floor(centre / cell).astype(np.int64), axis=0, return_inverse=True)
+    group = group.reshape(-1)
+    out = np.empty((int(group.max()) + 1, 4))
+    out[:, :2], out[:, 2:] = np.inf, -np.inf
+    for col, fn in ((0, np.minimum), (1, np.minimum), (2, np.maximum), (3, np.maximum)):
+        fn.at(out[:, col], group, boxes[:, col])
+    return out
+
+
+def box_distance(boxes_a: np.ndarray, boxes_b: np.ndarray) -> float:
+    """The least distance (mm) between a box of ``boxes_a`` and one of ``boxes_b`` ((m, 4) each,
+    ``rz_boxes``); 0 where two meet."""
+    if len(boxes_a) > len(boxes_b):
+        boxes_a, boxes_b = boxes_b, boxes_a
+    tree = shapely.STRtree(shapely.box(*boxes_b.T))
+    _, dist = tree.query_nearest(shapely.box(*boxes_a.T), return_distance=True, all_matches=False)
+    return float(dist.min())
+
+
+def image_bound(boxes_a: np.ndarray, boxes_b: np.ndarray, target: float, cell: float) -> float:
+    """A lower bound (mm) on the distance of two images (``rz_boxes``): their boxes merged into
+    cells 8 times ``cell`` wide where that bound reaches ``target`` already, else ``cell`` wide."""
+    coarse = box_distance(merged(boxes_a, 8.0 * cell), merged(boxes_b, 8.0 * cell))
+    if coarse >= target:
+        return coarse
+    return box_distance(merged(boxes_a, cell), merged(boxes_b, cell))

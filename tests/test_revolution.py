@@ -1,0 +1,135 @@
+"""The bound on two parts' distance over a turn about a fixed axis (``interference.revolution``)."""
+
+from __future__ import annotations
+
+import math
+
+import fcl
+import manifold3d as m3d
+import numpy as np
+import pytest
+
+from geomgen.interference import revolution
+from geomgen.interference.sweep import sweep
+from geomgen.interference.tolerance import certified_floor, tolerance
+from geomgen.mechanisms.assembly import Assembly, PairSpec, Poses, fixed
+from geomgen.parts.solid import part_from_manifold
+
+
+def _poses(x: np.ndarray, y: np.ndarray, turn_deg: np.ndarray, z: float = 0.0) -> Poses:
+    return Poses(np.column_stack([x, y, np.full(len(x), z)]), np.asarray(turn_deg, dtype=float))
+
+
+def test_a_planet_on_its_carrier_turns_about_its_own_axis():
+    phase = np.linspace(0.0, 360.0, 721)
+    a = np.radians(phase)
+    carrier = _poses(np.zeros_like(a), np.zeros_like(a), phase)
+    # the planet's frame origin 5 mm off its axis, which sits 40 mm out on the carrier
+    spin = -2.5 * phase
+    cx, cy = 40.0 * np.cos(a), 40.0 * np.sin(a)
+    off = np.radians(phase + spin)
+    planet = _poses(cx - (5.0 * np.cos(off)), cy - (5.0 * np.sin(off)), phase + spin)
+    axes = revolution.fixed_axis(carrier, planet)
+    assert axes is not None
+    assert axes[0] == pytest.approx([40.0, 0.0], abs=1e-9)       # in the carrier's frame
+    assert axes[1] == pytest.approx([5.0, 0.0], abs=1e-9)        # in the planet's
+    # seen from the housing the planet orbits: no fixed axis; nor where the z offset changes
+    housing = _poses(np.zeros_like(a), np.zeros_like(a), np.zeros_like(a))
+    assert revolution.fixed_axis(housing, planet) is None
+    lifted = Poses(carrier.translate + np.column_stack([0 * a, 0 * a, np.sin(a)]), carrier.rotate_z)
+    assert revolution.fixed_axis(lifted, planet) is None
+
+
+def _mesh(solid: m3d.Manifold):
+    part = part_from_manifold("p", solid, profile=None, thickness=0.0, color=(0.5, 0.5, 0.5), kind="plate")
+    return part.vertices, part.faces
+
+
+def _fcl(v: np.ndarray, f: np.ndarray) -> fcl.BVHModel:
+    m = fcl.BVHModel()
+    m.beginModel(len(v), len(f))
+    m.addSubModel(v, f)
+    m.endModel()
+    return m
+
+
+def _sampled_min(va, fa, vb, fb, turns_deg: np.ndarray, axis_b: tuple[float, float]) -> float:
+    """The FCL distance of a (fixed) and b turned about ``axis_b`` (a's frame) at each turn."""
+    ga, gb = _fcl(va, fa), _fcl(vb, fb)
+    out = math.inf
+    for t in turns_deg:
+        c, s = math.cos(math.radians(t)), math.sin(math.radians(t))
+        rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        shift = np.array([axis_b[0], axis_b[1], 0.0]) - rot @ np.array([axis_b[0], axis_b[1], 0.0])
+        r = fcl.DistanceResult()
+        d = fcl.distance(fcl.CollisionObject(ga), fcl.CollisionObject(gb, fcl.Transform(rot, shift)),
+                         fcl.DistanceRequest(), r)
+        out = min(out, d)
+    return out
+
+
+def test_the_image_bound_is_exact_for_a_disc_and_never_above_the_distance():
+    # a faceted disc of radius 10 about the axis, a block from r = 20 out at its height: their
+    # least distance over a turn is 10 mm exactly (a vertex of the disc points at the block)
+    disc = _mesh(m3d.Manifold.cylinder(5.0, 10.0, 10.0, 48))
+    block = _mesh(m3d.Manifold.cube((2.0, 3.0, 4.0)).translate((20.0, -1.5, 0.5)))
+    a = revolution.rz_boxes(*disc, np.zeros(2))
+    b = revolution.rz_boxes(*block, np.zeros(2))
+    bound = revolution.box_distance(a, b)
+    assert bound == pytest.approx(10.0, abs=1e-5) and bound <= 10.0
+    turns = np.arange(0.0, 360.0, 0.25)
+    assert bound <= _sampled_min(*disc, *block, turns, (0.0, 0.0)) + 1e-9
+    # a plate with a hole under a bar with a bump 0.5 mm above it, the axis off both origins
+    plate = m3d.Manifold.cube((60.0, 40.0, 3.0)).translate((-30.0, -20.0, 0.0))
+    plate = plate - m3d.Manifold.cylinder(3.0, 6.0, 6.0, 32).translate((15.0, 5.0, 0.0))
+    arm = m3d.Manifold.cube((20.0, 4.0, 2.0)).translate((8.0, -2.0, 4.0)) + \
+        m3d.Manifold.cube((4.0, 4.0, 1.0)).translate((20.0, -2.0, 3.5))
+    pa, pb = _mesh(plate), _mesh(arm)
+    axis = (3.0, -2.0)
+    bound = revolution.box_distance(revolution.rz_boxes(*pa, np.array(axis)), revolution.rz_boxes(*pb, np.array(axis)))
+    truth = _sampled_min(*pa, *pb, turns, axis)
+    assert bound <= truth + 1e-9 and truth == pytest.approx(0.5, abs=1e-6)
+    assert bound == pytest.approx(0.5, abs=1e-5)
+
+
+def test_merged_boxes_hold_theirs_and_lower_the_bound_by_a_cell_at_most():
+    rng = np.random.default_rng(3)
+    lo = rng.uniform(0.0, 50.0, (400, 2))
+    boxes = np.column_stack([lo, lo + rng.uniform(0.0, 2.0, (400, 2))])
+    other = boxes[:200] + np.array([60.0, 3.0, 60.0, 3.0])
+    for cell in (0.5, 4.0):
+        m = revolution.merged(boxes, cell)
+        assert len(m) < len(boxes)
+        # every box lies inside some merged box
+        held = ((boxes[:, None, 0] >= m[None, :, 0]) & (boxes[:, None, 1] >= m[None, :, 1])
+                & (boxes[:, None, 2] <= m[None, :, 2]) & (boxes[:, None, 3] <= m[None, :, 3])).any(axis=1)
+        assert held.all()
+        exact = revolution.box_distance(boxes, other)
+        assert exact - 2 * (cell + 2.0) <= revolution.box_distance(m, other) <= exact
+    with pytest.raises(ValueError):
+        revolution.merged(boxes, 0.0)
+
+
+def test_a_turn_seen_from_far_off_is_certified_in_a_few_queries():
+    # a hub turning in a frame, a screw head 30 mm off its rim: the motion bound alone would
+    # need a node every fraction of a degree; the images certify it with one distance query
+    hub = part_from_manifold("hub", m3d.Manifold.cylinder(6.0, 40.0, 40.0, 96) -
+                             m3d.Manifold.cube((8.0, 8.0, 6.0)).translate((30.0, -4.0, 0.0)),
+                             profile=None, thickness=0.0, color=(0.5, 0.5, 0.5), kind="plate")
+    head = part_from_manifold("head", m3d.Manifold.cylinder(4.0, 4.0, 4.0, 32).translate((75.0, 0.0, 1.0)),
+                              profile=None, thickness=0.0, color=(0.1, 0.1, 0.1), kind="screw")
+
+    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
+        n = len(phase_deg)
+        return {"hub": Poses(np.zeros((n, 3)), np.asarray(phase_deg, dtype=float)),
+                "head": fixed((0.0, 0.0, 0.0), 0.0, n)}
+
+    asm = Assembly("test", (hub, head), motion, (PairSpec("head", "hub"),))
+    (r,) = sweep(asm, np.arange(0.0, 360.0, 1.0))
+    m, c = r.min_clearance_mm, r.certified_min_mm
+    assert not r.collides and m == pytest.approx(31.0, abs=0.03)     # within the hub's facets
+    assert certified_floor(m) <= c <= m and m - c <= tolerance(m)
+    assert r.queries.distance <= 3
+    # the faceted hub's vertices reach 40 mm: no turn brings it nearer than the bound
+    verts = [(hub.vertices, hub.faces), (head.vertices, head.faces)]
+    assert c <= _sampled_min(*verts[1], *verts[0], np.arange(0.0, 360.0, 0.5), (0.0, 0.0)) + 1e-9
