@@ -133,3 +133,55 @@ def test_a_turn_seen_from_far_off_is_certified_in_a_few_queries():
     # the faceted hub's vertices reach 40 mm: no turn brings it nearer than the bound
     verts = [(hub.vertices, hub.faces), (head.vertices, head.faces)]
     assert c <= _sampled_min(*verts[1], *verts[0], np.arange(0.0, 360.0, 0.5), (0.0, 0.0)) + 1e-9
+
+
+def test_a_planet_seen_from_the_housing_is_bounded_about_the_carriers_axis():
+    # a toothed planet (a 12-sided star) turning about its axis 60 mm out on a carrier, a post
+    # fixed 20 mm beyond its orbit: no phase brings them nearer than the orbit's image allows,
+    # and some phase comes within a hundredth of a millimetre of it
+    star = m3d.CrossSection([[(16.0 * math.cos(k * math.pi / 12), 16.0 * math.sin(k * math.pi / 12)) if k % 2 == 0
+                              else (13.0 * math.cos(k * math.pi / 12), 13.0 * math.sin(k * math.pi / 12))
+                              for k in range(24)]])
+    planet = _mesh(m3d.Manifold.extrude(star, 5.0))
+    post = _mesh(m3d.Manifold.cylinder(5.0, 3.0, 3.0, 32).translate((99.0, 0.0, 0.0)))
+    boxes = revolution.orbit_boxes(*planet, np.zeros(2), 60.0)
+    assert boxes[:, 0].min() == pytest.approx(60.0 - 16.0, abs=1e-5)
+    assert boxes[:, 2].max() == pytest.approx(60.0 + 16.0, abs=1e-5)
+    bound = revolution.box_distance(revolution.rz_boxes(*post, np.zeros(2)), boxes)
+    assert bound == pytest.approx(99.0 - 3.0 * math.cos(math.pi / 32) - 76.0, abs=0.05)
+    ga, gb = _fcl(*post), _fcl(*planet)
+    truth = math.inf
+    for phase in np.arange(0.0, 360.0, 0.5):
+        orbit, spin = math.radians(phase), math.radians(-3.7 * phase)
+        rot = np.array([[math.cos(orbit + spin), -math.sin(orbit + spin), 0.0],
+                        [math.sin(orbit + spin), math.cos(orbit + spin), 0.0], [0.0, 0.0, 1.0]])
+        at = np.array([60.0 * math.cos(orbit), 60.0 * math.sin(orbit), 0.0])
+        truth = min(truth, fcl.distance(fcl.CollisionObject(ga), fcl.CollisionObject(gb, fcl.Transform(rot, at)),
+                                        fcl.DistanceRequest(), fcl.DistanceResult()))
+    assert bound <= truth + 1e-9 and truth - bound < 0.5
+
+
+def test_the_sweep_certifies_a_planet_against_the_housing_in_a_few_queries():
+    star = m3d.CrossSection([[(16.0 * math.cos(k * math.pi / 12), 16.0 * math.sin(k * math.pi / 12)) if k % 2 == 0
+                              else (13.0 * math.cos(k * math.pi / 12), 13.0 * math.sin(k * math.pi / 12))
+                              for k in range(24)]])
+    parts = (part_from_manifold("planet", m3d.Manifold.extrude(star, 5.0), profile=None, thickness=0.0,
+                                color=(0.5, 0.5, 0.5), kind="gear"),
+             part_from_manifold("carrier", m3d.Manifold.cylinder(3.0, 30.0, 30.0, 64).translate((0.0, 0.0, -10.0)),
+                                profile=None, thickness=0.0, color=(0.5, 0.5, 0.5), kind="plate"),
+             part_from_manifold("post", m3d.Manifold.cylinder(5.0, 3.0, 3.0, 32).translate((99.0, 0.0, 0.0)),
+                                profile=None, thickness=0.0, color=(0.1, 0.1, 0.1), kind="post"))
+
+    def motion(phase_deg: np.ndarray) -> dict[str, Poses]:
+        ph = np.asarray(phase_deg, dtype=float)
+        a = np.radians(ph)
+        n = len(ph)
+        return {"planet": Poses(np.column_stack([60.0 * np.cos(a), 60.0 * np.sin(a), np.zeros(n)]), ph - 3.7 * ph),
+                "carrier": Poses(np.zeros((n, 3)), ph), "post": fixed((0.0, 0.0, 0.0), 0.0, n)}
+
+    asm = Assembly("test", parts, motion, (PairSpec("post", "planet"), PairSpec("post", "carrier")))
+    r = sweep(asm, np.arange(0.0, 360.0, 1.0))[0]
+    m, c = r.min_clearance_mm, r.certified_min_mm
+    assert not r.collides and certified_floor(m) <= c <= m and m - c <= tolerance(m)
+    assert c == pytest.approx(20.0, abs=0.02)            # the tips' circle, 76 mm out, against the post
+    assert r.queries.distance <= 60

@@ -109,6 +109,27 @@ class Grid:
             images.append(self._rz[key])
         return revolution.image_bound(images[0], images[1], target, cell)
 
+    def orbit_bound(self, a: Body, b: Body, target: float, cell: float) -> float | None:
+        """A lower bound (mm) on the distance of parts a and b's surfaces at every phase, where
+        one keeps still and the other turns about an axis fixed in a frame that turns in place
+        (a planet on its carrier, ``revolution.orbit_boxes``), else None."""
+        for still, moving in ((a, b), (b, a)):
+            ps, pm = self.poses[still.part.name], self.poses[moving.part.name]
+            if not self.still(still.part.name) or float(np.ptp(pm.translate[:, 2])) > revolution.AXIS_TOL_MM:
+                continue
+            for frame in self.frames[1:]:
+                axes = revolution.fixed_axis(frame, pm)
+                if axes is None:
+                    continue
+                (cs, sn), t = ps.cos_sin, frame.translate[0, :2] - ps.translate[0, :2]
+                centre = np.array([cs[0] * t[0] + sn[0] * t[1], -sn[0] * t[0] + cs[0] * t[1]])   # in still's frame
+                dz = float(pm.translate[0, 2] - ps.translate[0, 2])
+                R = float(np.hypot(*axes[0]))
+                img = revolution.rz_boxes(still.part.vertices, still.part.faces, centre)
+                orb = revolution.orbit_boxes(moving.part.vertices, moving.part.faces, axes[1], R, dz)
+                return revolution.image_bound(img, orb, target, cell)
+        return None
+
     def motion2d(self, moving: str, fixed: str) -> Motion2D:
         """Part ``moving``'s placement in part ``fixed``'s frame at every fine phase."""
         r = symmetry.relative_motion(self.poses[moving], self.poses[fixed])

@@ -10,6 +10,11 @@ and over its z range; the nearest two boxes of the two parts bound the distance 
 surfaces at every phase.  Where that bound is positive the surfaces never meet, so one part
 is inside the other at every phase or at none: one distance query answers which.
 
+A part that turns about an axis fixed in a carrier, the carrier turning about an axis fixed in
+the other part (a planet seen from the housing), is bounded the same way about the carrier's
+axis: a point at rho from its own axis, that axis R from the carrier's, lies between |R - rho|
+and R + rho from the carrier's axis at every phase (``orbit_boxes``).
+
 Pure numpy and shapely on a part's own mesh; nothing here queries FCL.
 """
 
@@ -73,6 +78,17 @@ def rz_boxes(vertices: np.ndarray, faces: np.ndarray, axis: np.ndarray, dz: floa
     z = tri[:, :, 2] + dz
     return np.column_stack([r_min - PAD_MM, z.min(axis=1) - PAD_MM,
                             r_max + PAD_MM, z.max(axis=1) + PAD_MM])
+
+
+def orbit_boxes(vertices: np.ndarray, faces: np.ndarray, axis: np.ndarray, R: float, dz: float = 0.0) -> np.ndarray:
+    """(m, 4) boxes (r_min, z_min, r_max, z_max), mm, each holding every point of one triangle at
+    every phase in the (r, z) half-plane about a carrier's axis, for a part (its mesh
+    ``vertices`` (n, 3), ``faces`` (m, 3)) that turns about ``axis`` (2,) of its frame, that axis
+    ``R`` mm from the carrier's, its z moved by ``dz``."""
+    own = rz_boxes(vertices, faces, axis, dz)                 # rho range and z range
+    lo, hi = own[:, 0], own[:, 2]
+    near = np.where((lo <= R) & (R <= hi), 0.0, np.minimum(np.abs(R - lo), np.abs(R - hi)))
+    return np.column_stack([near - PAD_MM, own[:, 1], R + hi + PAD_MM, own[:, 3]])
 
 
 def merged(boxes: np.ndarray, cell: float) -> np.ndarray:

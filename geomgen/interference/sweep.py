@@ -240,10 +240,11 @@ need more than about this many nodes to certify it."""
 
 
 def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> PairResult | None:
-    """The verdict on two parts of which one only turns about an axis fixed in the other, where
-    their images about it (``revolution``) certify the distance measured where their boxes are
-    nearest; else None, with that bound kept as the pair's floor for the walks.  Tried only
-    where the walk would be long: a turn seen from far off, against the tolerance."""
+    """The verdict on two parts of which one only turns about an axis fixed in the other, or
+    orbits it on a carrier, where their images about that axis (``revolution``) certify the
+    distance measured where their boxes are nearest; else None, with that bound kept as the
+    pair's floor for the walks.  Tried only where the walk would be long: a turn seen from far
+    off, against the tolerance."""
     if pc.moving_z or pair.kind == "mesh":
         return None
     nearest = min(range(w0, w1 + 1, grid.k), key=lambda i: (pc.bound(i), i))
@@ -255,7 +256,10 @@ def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> Pa
     if d <= 0.0:
         return None
     goal = d - refine_tolerance(d)
-    bound = grid.revolution_bound(pc.a, pc.b, goal, refine_tolerance(d) / 8.0)
+    cell = refine_tolerance(d) / 8.0
+    bound = grid.revolution_bound(pc.a, pc.b, goal, cell)
+    if bound is None:
+        bound = grid.orbit_bound(pc.a, pc.b, goal, cell)
     if bound is None or bound <= 0.0:
         return None
     pc.floor = max(pc.floor, bound)
