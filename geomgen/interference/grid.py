@@ -101,13 +101,30 @@ class Grid:
         if axes is None:
             return None
         dz = float(pb.translate[0, 2] - pa.translate[0, 2])               # b's z in a's frame
-        images = []
+        keys = []
         for body, axis, shift in ((a, axes[0], 0.0), (b, axes[1], dz)):
             key = (id(body.part.vertices), *np.round(axis, 9).tolist(), round(shift, 9))
             if key not in self._rz:
                 self._rz[key] = revolution.rz_boxes(body.part.vertices, body.part.faces, axis, shift)
-            images.append(self._rz[key])
-        return revolution.image_bound(images[0], images[1], target, cell)
+            keys.append(key)
+        return self._image_bound(keys[0], keys[1], target, cell)
+
+    def _image_bound(self, a: tuple, b: tuple, target: float, cell: float) -> float:
+        """A lower bound (mm) on the distance of the images kept under keys a and b: their boxes
+        merged into cells 8 times a power of two no wider than ``cell`` where that reaches
+        ``target`` already, else into cells of that power (each merge kept: pairs share them)."""
+        fine = 2.0 ** math.floor(math.log2(cell))
+
+        def boxes(key: tuple, width: float) -> np.ndarray:
+            merged = ("merged", key, width)
+            if merged not in self._rz:
+                self._rz[merged] = revolution.merged(self._rz[key], width)
+            return self._rz[merged]
+
+        coarse = revolution.box_distance(boxes(a, 8.0 * fine), boxes(b, 8.0 * fine))
+        if coarse >= target:
+            return coarse
+        return revolution.box_distance(boxes(a, fine), boxes(b, fine))
 
     def orbit_bound(self, a: Body, b: Body, target: float, cell: float) -> float | None:
         """A lower bound (mm) on the distance of parts a and b's surfaces at every phase, where
@@ -125,9 +142,13 @@ class Grid:
                 centre = np.array([cs[0] * t[0] + sn[0] * t[1], -sn[0] * t[0] + cs[0] * t[1]])   # in still's frame
                 dz = float(pm.translate[0, 2] - ps.translate[0, 2])
                 R = float(np.hypot(*axes[0]))
-                img = revolution.rz_boxes(still.part.vertices, still.part.faces, centre)
-                orb = revolution.orbit_boxes(moving.part.vertices, moving.part.faces, axes[1], R, dz)
-                return revolution.image_bound(img, orb, target, cell)
+                key = (id(still.part.vertices), *np.round(centre, 9).tolist())
+                if key not in self._rz:
+                    self._rz[key] = revolution.rz_boxes(still.part.vertices, still.part.faces, centre)
+                orbit = ("orbit", id(moving.part.vertices), *np.round(axes[1], 9).tolist(), round(R, 9), round(dz, 9))
+                if orbit not in self._rz:
+                    self._rz[orbit] = revolution.orbit_boxes(moving.part.vertices, moving.part.faces, axes[1], R, dz)
+                return self._image_bound(key, orbit, target, cell)
         return None
 
     def motion2d(self, moving: str, fixed: str) -> Motion2D:

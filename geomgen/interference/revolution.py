@@ -96,8 +96,9 @@ def merged(boxes: np.ndarray, cell: float) -> np.ndarray:
     ``cell`` mm wide: fewer boxes, their distances lowered by about a cell at most."""
     if cell <= 0.0:
         raise ValueError("the cell must be wider than 0 mm")
-    centre = np.column_stack([boxes[:, 0] + boxes[:, 2], boxes[:, 1] + boxes[:, 3]]) / 2.0
-    _, group = np.unique(np.floor(centre / cell).astype(np.int64), axis=0, return_inverse=True)
+    ij = np.floor(np.column_stack([boxes[:, 0] + boxes[:, 2], boxes[:, 1] + boxes[:, 3]]) / (2.0 * cell))
+    ij = (ij - ij.min(axis=0)).astype(np.int64)
+    _, group = np.unique(ij[:, 0] * (int(ij[:, 1].max()) + 1) + ij[:, 1], return_inverse=True)
     group = group.reshape(-1)
     out = np.empty((int(group.max()) + 1, 4))
     out[:, :2], out[:, 2:] = np.inf, -np.inf
@@ -114,12 +115,3 @@ def box_distance(boxes_a: np.ndarray, boxes_b: np.ndarray) -> float:
     tree = shapely.STRtree(shapely.box(*boxes_b.T))
     _, dist = tree.query_nearest(shapely.box(*boxes_a.T), return_distance=True, all_matches=False)
     return float(dist.min())
-
-
-def image_bound(boxes_a: np.ndarray, boxes_b: np.ndarray, target: float, cell: float) -> float:
-    """A lower bound (mm) on the distance of two images (``rz_boxes``): their boxes merged into
-    cells 8 times ``cell`` wide where that bound reaches ``target`` already, else ``cell`` wide."""
-    coarse = box_distance(merged(boxes_a, 8.0 * cell), merged(boxes_b, 8.0 * cell))
-    if coarse >= target:
-        return coarse
-    return box_distance(merged(boxes_a, cell), merged(boxes_b, cell))
