@@ -103,7 +103,7 @@ class Grid:
         dz = float(pb.translate[0, 2] - pa.translate[0, 2])               # b's z in a's frame
         keys = []
         for body, axis, shift in ((a, axes[0], 0.0), (b, axes[1], dz)):
-            key = (id(body.part.vertices), *np.round(axis, 9).tolist(), round(shift, 9))
+            key = (id(body.part.vertices), axis.tobytes(), shift)     # exact: no pair's result hangs on another's
             if key not in self._rz:
                 self._rz[key] = revolution.rz_boxes(body.part.vertices, body.part.faces, axis, shift)
             keys.append(key)
@@ -142,10 +142,10 @@ class Grid:
                 centre = np.array([cs[0] * t[0] + sn[0] * t[1], -sn[0] * t[0] + cs[0] * t[1]])   # in still's frame
                 dz = float(pm.translate[0, 2] - ps.translate[0, 2])
                 R = float(np.hypot(*axes[0]))
-                key = (id(still.part.vertices), *np.round(centre, 9).tolist())
+                key = (id(still.part.vertices), centre.tobytes(), 0.0)
                 if key not in self._rz:
                     self._rz[key] = revolution.rz_boxes(still.part.vertices, still.part.faces, centre)
-                orbit = ("orbit", id(moving.part.vertices), *np.round(axes[1], 9).tolist(), round(R, 9), round(dz, 9))
+                orbit = ("orbit", id(moving.part.vertices), axes[1].tobytes(), R, dz)
                 if orbit not in self._rz:
                     self._rz[orbit] = revolution.orbit_boxes(moving.part.vertices, moving.part.faces, axes[1], R, dz)
                 return self._image_bound(key, orbit, target, cell)
