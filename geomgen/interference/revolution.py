@@ -102,8 +102,9 @@ def merged(boxes: np.ndarray, cell: float) -> np.ndarray:
     group = group.reshape(-1)
     out = np.empty((int(group.max()) + 1, 4))
     out[:, :2], out[:, 2:] = np.inf, -np.inf
-    for col, fn in ((0, np.minimum), (1, np.minimum), (2, np.maximum), (3, np.maximum)):
-        fn.at(out[:, col], group, boxes[:, col])
+    for col in (0, 1):
+        np.minimum.at(out[:, col], group, boxes[:, col])
+        np.maximum.at(out[:, col + 2], group, boxes[:, col + 2])
     return out
 
 
