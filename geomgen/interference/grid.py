@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Callable
 
 import numpy as np
 
@@ -67,6 +68,13 @@ class Grid:
     _models: dict[tuple[int, int, float, float, bool], planar_walk.Model | None] = field(default_factory=dict)
     _still: dict[str, bool] = field(default_factory=dict)
     _rz: dict[tuple, np.ndarray] = field(default_factory=dict)
+    _last_bound: tuple[tuple[str, str], np.ndarray] | None = None
+
+    def _kept(self, key: tuple, build: Callable[..., np.ndarray], *args: object) -> np.ndarray:
+        """The image boxes kept under ``key``: ``build(*args)``, once."""
+        if key not in self._rz:
+            self._rz[key] = build(*args)
+        return self._rz[key]
 
     def model(self, a: Body, b: Body, dz: float, band: float, *, convex: bool = False) -> planar_walk.Model | None:
         """The 2D model of two parts at height offset dz (``planar_walk.Model``): against a
@@ -104,8 +112,7 @@ class Grid:
         keys = []
         for body, axis, shift in ((a, axes[0], 0.0), (b, axes[1], dz)):
             key = (id(body.part.vertices), axis.tobytes(), shift)     # exact: no pair's result hangs on another's
-            if key not in self._rz:
-                self._rz[key] = revolution.rz_boxes(body.part.vertices, body.part.faces, axis, shift)
+            self._kept(key, revolution.rz_boxes, body.part.vertices, body.part.faces, axis, shift)
             keys.append(key)
         return self._image_bound(keys[0], keys[1], target, cell)
 
@@ -116,10 +123,7 @@ class Grid:
         fine = 2.0 ** math.floor(math.log2(cell))
 
         def boxes(key: tuple, width: float) -> np.ndarray:
-            merged = ("merged", key, width)
-            if merged not in self._rz:
-                self._rz[merged] = revolution.merged(self._rz[key], width)
-            return self._rz[merged]
+            return self._kept(("merged", key, width), revolution.merged, self._rz[key], width)
 
         coarse = revolution.box_distance(boxes(a, 8.0 * fine), boxes(b, 8.0 * fine))
         if coarse >= target:
@@ -143,11 +147,9 @@ class Grid:
                 dz = float(pm.translate[0, 2] - ps.translate[0, 2])
                 R = float(np.hypot(*axes[0]))
                 key = (id(still.part.vertices), centre.tobytes(), 0.0)
-                if key not in self._rz:
-                    self._rz[key] = revolution.rz_boxes(still.part.vertices, still.part.faces, centre)
+                self._kept(key, revolution.rz_boxes, still.part.vertices, still.part.faces, centre)
                 orbit = ("orbit", id(moving.part.vertices), axes[1].tobytes(), R, dz)
-                if orbit not in self._rz:
-                    self._rz[orbit] = revolution.orbit_boxes(moving.part.vertices, moving.part.faces, axes[1], R, dz)
+                self._kept(orbit, revolution.orbit_boxes, moving.part.vertices, moving.part.faces, axes[1], R, dz)
                 return self._image_bound(key, orbit, target, cell)
         return None
 
@@ -173,11 +175,17 @@ class Grid:
         return self._chords[key]
 
     def motion_bound(self, a: str, b: str) -> np.ndarray:
-        """(N - 1,) bound per fine segment on how much the distance of a and b can shrink."""
+        """(N - 1,) bound per fine segment on how much the distance of a and b can shrink (the
+        last pair's kept: a pair asks for it from each of its walks)."""
+        if self._last_bound is not None and self._last_bound[0] == (a, b):
+            return self._last_bound[1]
         frames = tuple((self.chords(a, f), self.chords(b, f)) for f in range(len(self.frames)))
         # seen from a part that never moves is seen from the fixed frame, the first of them
-        return segment_bounds(self.poses[a], self.poses[b], self.circles[a], self.circles[b],
-                              frames=frames, direct=(not self.still(b), not self.still(a)))
+        out = segment_bounds(self.poses[a], self.poses[b], self.circles[a], self.circles[b],
+                             frames=frames, direct=(not self.still(b), not self.still(a)))
+        out.flags.writeable = False
+        self._last_bound = ((a, b), out)
+        return out
 
     def still(self, name: str) -> bool:
         """Whether part ``name`` keeps one pose at every fine phase (computed once)."""
