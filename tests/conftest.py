@@ -1,9 +1,12 @@
-"""Shared fixtures: the bundled templates and one generated seed-meter output."""
+"""Shared fixtures: the bundled templates and their generated outputs, made once for the whole run."""
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
 import shutil
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -32,12 +35,42 @@ def seedmeter_assembly(seedmeter_params):
     return seedmeter.build(seedmeter_params)
 
 
+def pytest_configure(config) -> None:
+    """Under pytest-xdist, each worker (and what it starts: sweeps, servers, studies) runs on its
+    own share of the cores, as geomgen on a machine that size would: a sweep then sizes its pool
+    to the worker's share (``pipeline.sweep_workers``) instead of every test's sweep starting a
+    pool as wide as the machine, all at once.  Tests that pass ``workers=2`` still get two."""
+    worker, count = os.environ.get("PYTEST_XDIST_WORKER", ""), int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    if not worker.startswith("gw") or count < 2 or not hasattr(os, "sched_setaffinity"):
+        return
+    cores = sorted(os.sched_getaffinity(0))
+    share = max(1, len(cores) // count)
+    first = (int(worker[2:]) * share) % len(cores)
+    os.sched_setaffinity(0, set(cores[first:first + share]))
+
+
+def shared_output(tmp_path_factory, name: str, make: Callable[[Path], object]) -> Path:
+    """The folder ``make(folder)`` fills, made once for the whole run: pytest-xdist's workers share
+    it (the first to ask makes it under a lock, the others wait and read it).  Tests only read it."""
+    root = tmp_path_factory.getbasetemp()
+    if "PYTEST_XDIST_WORKER" in os.environ:
+        root = root.parent                          # the folder every worker's base folder is in
+    folder, done = root / f"shared-{name}", root / f"shared-{name}.done"
+    with open(root / f"shared-{name}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not done.exists():
+            shutil.rmtree(folder, ignore_errors=True)
+            folder.mkdir()
+            make(folder)
+            done.touch()
+    return folder
+
+
 @pytest.fixture(scope="session")
 def seedmeter_out(tmp_path_factory, seedmeter_toml) -> Path:
     """The seed-meter template generated once into a temporary folder."""
-    out = tmp_path_factory.mktemp("gen") / "seedmeter"
-    run(seedmeter_toml, out, step_deg=SWEEP_STEP)
-    return out
+    return shared_output(tmp_path_factory, "seedmeter",
+                         lambda f: run(seedmeter_toml, f / "seedmeter", step_deg=SWEEP_STEP)) / "seedmeter"
 
 
 @pytest.fixture(scope="session")
@@ -48,9 +81,23 @@ def seedmeter_report(seedmeter_out) -> dict:
 @pytest.fixture(scope="session")
 def planter_out(tmp_path_factory) -> Path:
     """The planter template generated once (coarse sweep) into a temporary folder."""
-    out = tmp_path_factory.mktemp("gen") / "planter"
-    run(TEMPLATES / "planter.toml", out, step_deg=10.0)
-    return out
+    return shared_output(tmp_path_factory, "planter",
+                         lambda f: run(TEMPLATES / "planter.toml", f / "planter", step_deg=10.0)) / "planter"
+
+
+@pytest.fixture(scope="session")
+def pickup_out(tmp_path_factory) -> Path:
+    """The pick-up template generated once (coarse sweep) into a temporary folder."""
+    return shared_output(tmp_path_factory, "pickup",
+                         lambda f: run(TEMPLATES / "pickup.toml", f / "pickup", step_deg=10.0)) / "pickup"
+
+
+@pytest.fixture(scope="session")
+def pickup_checked(tmp_path_factory) -> Path:
+    """``geomgen check`` of the pick-up template (its own sweep step), made once: a previous
+    output to copy where a test needs one."""
+    return shared_output(tmp_path_factory, "pickup-check",
+                         lambda f: run(TEMPLATES / "pickup.toml", f / "pickup", report_only=True)) / "pickup"
 
 
 def assert_only_strength_fails(report: dict) -> None:

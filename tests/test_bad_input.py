@@ -5,6 +5,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -105,12 +106,10 @@ def _consistent(folder: Path) -> None:
         assert hashlib.sha256((folder / f["path"]).read_bytes()).hexdigest() == f["sha256"], f["path"]
 
 
-def test_a_killed_run_leaves_the_previous_output_intact(tmp_path):
+def test_a_killed_run_leaves_the_previous_output_intact(tmp_path, pickup_out):
     out = tmp_path / "o"
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    first = subprocess.run([sys.executable, str(ROOT / "cli.py"), "generate", str(TEMPLATES / "pickup.toml"),
-                            "--out", str(out), "--step", "30", "-q"], env=env, capture_output=True, timeout=300)
-    assert first.returncode == 1
+    shutil.copytree(pickup_out, out)                         # a previous output: geomgen generate's
     _consistent(out)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     # the seed meter into the same folder, killed while it writes its files (seconds of work)

@@ -123,10 +123,8 @@ def test_a_wider_bend_radius_takes_more_sheet():
     assert areas[1] < areas[0]            # rounder corners: less sheet across the channel
 
 
-def test_the_pattern_dxf_carries_its_bends(tmp_path):
-    out = tmp_path / "o"
-    assert main(["generate", str(TEMPLATES / "planter.toml"), "--out", str(out), "--step", "10",
-                 "--formats", "dxf", "-q"]) == 1
+def test_the_pattern_dxf_carries_its_bends(planter_out):
+    out = planter_out                                   # the template generated (conftest)
     assert_only_strength_fails(json.loads((out / "report.json").read_text()))
     doc = ezdxf.readfile(out / "dxf" / "arm1__back_duckbill.dxf")
     assert doc.units == 4

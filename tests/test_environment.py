@@ -65,9 +65,9 @@ def tmpfs(request):
     where.rmdir()
 
 
-def test_generate_into_a_full_file_system(tmpfs):
+def test_generate_into_a_full_file_system(tmpfs, pickup_checked):
     out = tmpfs / "pickup"
-    assert _run("check", str(TEMPLATES / "pickup.toml"), "--out", str(out), "-q").returncode == 1
+    shutil.copytree(pickup_checked, out)                 # a previous output: geomgen check's
     before = _hashes(out)
     r = _run("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out))
     _expect_exit_4(r, str(out))
@@ -76,9 +76,9 @@ def test_generate_into_a_full_file_system(tmpfs):
     assert sorted(p.name for p in tmpfs.iterdir()) == ["pickup"]          # the temporary folder is gone
 
 
-def test_generate_into_a_read_only_file_system(tmpfs):
+def test_generate_into_a_read_only_file_system(tmpfs, pickup_checked):
     out = tmpfs / "pickup"
-    assert _run("check", str(TEMPLATES / "pickup.toml"), "--out", str(out), "-q").returncode == 1
+    shutil.copytree(pickup_checked, out)
     before = _hashes(out)
     subprocess.run(["mount", "-o", "remount,ro", str(tmpfs)], check=True)
     r = _run("generate", str(TEMPLATES / "pickup.toml"), "--out", str(out))
@@ -87,14 +87,14 @@ def test_generate_into_a_read_only_file_system(tmpfs):
     assert _hashes(out) == before
 
 
-def test_generate_into_a_folder_the_user_cannot_write(tmp_path):
+def test_generate_into_a_folder_the_user_cannot_write(tmp_path, pickup_checked):
     base = Path(tempfile.mkdtemp(prefix="geomgen-perm-"))           # reachable by every user
     try:
         os.chmod(base, 0o755)
         params = base / "pickup.toml"
         shutil.copy(TEMPLATES / "pickup.toml", params)
         out = base / "pickup"
-        assert _run("check", str(params), "--out", str(out), "-q").returncode == 1
+        shutil.copytree(pickup_checked, out)
         before = _hashes(out)
         if os.geteuid() == 0:
             if shutil.which("setpriv") is None:

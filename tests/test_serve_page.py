@@ -1,20 +1,17 @@
 """``geomgen serve``'s page in Debian's Chromium (Playwright), on the planter: edits redraw the
 paths, bad values show at their field, Check fills the interference table, two registered
-combinations are listed and overlaid, and Save writes a file ``geomgen check`` accepts; with no
+combinations are listed and overlaid, and Save writes a file geomgen's loader accepts; with no
 console error and no request leaving the machine.  Skipped without chromium."""
 
 from __future__ import annotations
 
-import json
-import os
-import subprocess
-import sys
 import time
 import tomllib
 
 import pytest
 
-from conftest import TEMPLATES, Server, assert_only_strength_fails
+from conftest import TEMPLATES, Server
+from geomgen import api
 
 RESOURCE_422 = "Failed to load resource: the server responded with a status of 422"
 
@@ -148,7 +145,7 @@ def test_two_registered_combinations_are_listed_and_overlaid(page, planter_serve
     watch.assert_clean(planter_server.base)
 
 
-def test_save_writes_a_file_geomgen_check_accepts(page, planter_server, tmp_path):
+def test_save_writes_a_file_geomgen_loads_with_the_one_value_changed(page, planter_server, tmp_path):
     page, watch = page
     _edit(page, "arm.L3", "39")
     page.wait_for_timeout(400)
@@ -157,11 +154,10 @@ def test_save_writes_a_file_geomgen_check_accepts(page, planter_server, tmp_path
     _until(page, lambda: page.text_content("#save-status").startswith("saved"), 10_000, "saved")
     saved = planter_server.folder / "from-page.toml"
     assert tomllib.loads(saved.read_text())["arm"]["L3"] == 39.0
-    run = subprocess.run([sys.executable, "-m", "geomgen", "check", str(saved), "--out", str(tmp_path / "out"),
-                          "--step", "10", "-q"], capture_output=True, text=True,
-                         preexec_fn=lambda: os.nice(10))     # behind the page's timed redraws
-    assert run.returncode == 1 and "error" not in run.stderr, run.stderr
-    assert_only_strength_fails(json.loads((tmp_path / "out" / "report.json").read_text()))
+    # geomgen's loader (what ``geomgen check`` runs first) accepts it, and it differs from the
+    # served file in arm.L3 alone; test_serve.py runs ``geomgen check`` on a file saved the same way
+    ours, served = api.load(saved), api.load(planter_server.folder / "planter.toml")
+    assert ours.arm.L3 == 39.0 and ours.model_copy(update={"arm": served.arm}) == served
     watch.assert_clean(planter_server.base)
 
 

@@ -20,7 +20,7 @@ import pytest
 import shapely
 import trimesh
 
-from conftest import ROOT, TEMPLATES
+from conftest import ROOT, TEMPLATES, shared_output
 from geomgen.cli import main
 from geomgen.manufacturing.routes import PROCESSES
 from geomgen.pipeline import run
@@ -46,18 +46,9 @@ def _small_copy(tmp: Path, name: str) -> Path:
 
 
 @pytest.fixture(scope="session")
-def pickup_out(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("gen") / "pickup"
-    run(TEMPLATES / "pickup.toml", out, step_deg=10.0)
-    return out
-
-
-@pytest.fixture(scope="session")
 def seedmeter_small_out(tmp_path_factory) -> Path:
-    tmp = tmp_path_factory.mktemp("small")
-    out = tmp / "out"
-    run(_small_copy(tmp, "seedmeter"), out, step_deg=15.0)
-    return out
+    return shared_output(tmp_path_factory, "seedmeter_small",
+                         lambda f: run(_small_copy(f, "seedmeter"), f / "out", step_deg=15.0)) / "out"
 
 
 @pytest.fixture(scope="session")

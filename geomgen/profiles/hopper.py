@@ -62,6 +62,10 @@ def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
     """
     c, tips = _needle_lines(R1, L, phi0_deg, step_deg, psi_range, ratio)
     strips = shapely.buffer(shapely.linestrings(np.stack([c, tips], axis=1)), needle_radius, cap_style="flat")
+    if within is not None and grow > 0.0:
+        # only a strip within ``grow`` of the region can reach it grown (its round corners lie
+        # inside the true disc): the same poses kept, a third of them grown
+        strips = strips[shapely.dwithin(strips, within, grow * (1.0 + 1e-9) + 1e-9)]
     if grow > 0.0:
         strips = shapely.buffer(strips, grow, quad_segs=16)
     if within is not None:
