@@ -185,3 +185,35 @@ def test_the_sweep_certifies_a_planet_against_the_housing_in_a_few_queries():
     assert not r.collides and certified_floor(m) <= c <= m and m - c <= tolerance(m)
     assert c == pytest.approx(20.0, abs=0.02)            # the tips' circle, 76 mm out, against the post
     assert r.queries.distance <= 60
+
+
+def test_a_planet_bounded_by_its_orbit_but_nearest_elsewhere_is_left_to_the_general_walk(seedmeter_assembly):
+    """The seed meter's frame screws against a planet: the orbit image bounds them at 13.0 mm
+    everywhere, but where their boxes are nearest they are 24.6 mm apart, so that one query does
+    not certify them.  What is left is finding the minimum: the general walk's, which stops at
+    the floor, not the 2D walk, which certifies every phase again (36 090 bounds and 78 path
+    queries where it ran)."""
+    from dataclasses import replace
+    a = seedmeter_assembly
+    pair = PairSpec("left/housing_frame_screws", "left/planet_gear_2")
+    asm = replace(a, pairs=(pair, PairSpec("left/housing_frame_screws", "left/carrier_plate")))  # the carrier's frame
+    r = sweep(asm, np.arange(0.0, a.cycle_deg, 1.0))[0]
+    m, c = r.min_clearance_mm, r.certified_min_mm
+    assert not r.collides and certified_floor(m) <= c <= m and m - c <= tolerance(m)
+    assert c == pytest.approx(13.0, abs=0.01) and m < 13.0 + tolerance(13.0)
+    # FCL at every 0.5 deg never finds them nearer than the certificate
+    poses = a.motion(np.arange(0.0, a.cycle_deg, 0.5))
+    objs = {}
+    for name in (pair.a, pair.b):
+        part = next(p for p in a.parts if p.name == name)
+        bvh = fcl.BVHModel()
+        bvh.beginModel(len(part.vertices), len(part.faces))
+        bvh.addSubModel(part.vertices, part.faces)
+        bvh.endModel()
+        objs[name] = (bvh, poses[name].matrices())
+    least = math.inf
+    for k in range(len(objs[pair.a][1])):
+        o = [fcl.CollisionObject(g, fcl.Transform(ms[k][:3, :3], ms[k][:3, 3])) for g, ms in objs.values()]
+        least = min(least, fcl.distance(o[0], o[1], fcl.DistanceRequest(), fcl.DistanceResult()))
+    assert c <= least + 1e-9 and least == pytest.approx(m, abs=tolerance(m))
+    assert r.queries.path == 0 and r.queries.bound < 1000

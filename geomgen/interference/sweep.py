@@ -213,7 +213,11 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
     turned = _turned(pair, pc, grid, w0, w1)
     if turned is not None:
         return turned
-    flat = _planar(pair, pc, grid, w0, w1)
+    # where the images bound the pair (a floor above 0) but not at the phase their boxes are
+    # nearest (a planet passing a frame screw: 13.0 mm bound and minimum, 24.6 mm there), what
+    # is left is to find the minimum: the general walk does, and its tightening stops at the
+    # floor; the 2D walk would certify every phase again, at 4 times the cost
+    flat = _planar(pair, pc, grid, w0, w1) if pc.floor <= 0.0 else None
     if flat is not None:
         return flat
     ranges, nodes, S = walk(pc, w0, w1)
