@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import fcl
 import manifold3d as m3d
@@ -193,7 +194,6 @@ def test_a_planet_bounded_by_its_orbit_but_nearest_elsewhere_is_left_to_the_gene
     not certify them.  What is left is finding the minimum: the general walk's, which stops at
     the floor, not the 2D walk, which certifies every phase again (36 090 bounds and 78 path
     queries where it ran)."""
-    from dataclasses import replace
     a = seedmeter_assembly
     pair = PairSpec("left/housing_frame_screws", "left/planet_gear_2")
     asm = replace(a, pairs=(pair, PairSpec("left/housing_frame_screws", "left/carrier_plate")))  # the carrier's frame
@@ -205,12 +205,8 @@ def test_a_planet_bounded_by_its_orbit_but_nearest_elsewhere_is_left_to_the_gene
     poses = a.motion(np.arange(0.0, a.cycle_deg, 0.5))
     objs = {}
     for name in (pair.a, pair.b):
-        part = next(p for p in a.parts if p.name == name)
-        bvh = fcl.BVHModel()
-        bvh.beginModel(len(part.vertices), len(part.faces))
-        bvh.addSubModel(part.vertices, part.faces)
-        bvh.endModel()
-        objs[name] = (bvh, poses[name].matrices())
+        part = a.part(name)
+        objs[name] = (_fcl(part.vertices, part.faces), poses[name].matrices())
     least = math.inf
     for k in range(len(objs[pair.a][1])):
         o = [fcl.CollisionObject(g, fcl.Transform(ms[k][:3, :3], ms[k][:3, 3])) for g, ms in objs.values()]

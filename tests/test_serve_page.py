@@ -145,7 +145,7 @@ def test_two_registered_combinations_are_listed_and_overlaid(page, planter_serve
     watch.assert_clean(planter_server.base)
 
 
-def test_save_writes_a_file_geomgen_loads_with_the_one_value_changed(page, planter_server, tmp_path):
+def test_save_writes_a_file_geomgen_loads_with_the_one_value_changed(page, planter_server):
     page, watch = page
     _edit(page, "arm.L3", "39")
     page.wait_for_timeout(400)
