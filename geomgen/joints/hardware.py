@@ -73,10 +73,19 @@ def ring_solid(name: str, r_in: float, r_out: float, z0: float, height: float, *
     a spacer."""
     x, y = xy
     prof = PlateProfile(circle_contour(r_out, x, y), circles=(Circle(x, y, r_in),), label="")
+    ring = _ring(r_in, r_out, z0, height, tol)
+    return Part(name=name, vertices=ring.vertices + (x, y, 0.0), faces=ring.faces, profile=None, thickness=0.0,
+                color=color, kind=kind, volume=ring.volume, dxf=False,
+                shape=Shape((Prism(prof, z0, height, None, stock),)), catalogue=catalogue)
+
+
+@memo()
+def _ring(r_in: float, r_out: float, z0: float, height: float, tol: float) -> Part:
+    """The annulus r_in..r_out from z0 by ``height`` (mm) about the z axis: ``ring_solid``'s mesh,
+    moved to each place it is used."""
+    prof = PlateProfile(circle_contour(r_out, 0.0, 0.0), circles=(Circle(0.0, 0.0, r_in),), label="")
     solid = m3d.Manifold.extrude(cross_section(prof, tol * FINE), height).translate((0.0, 0.0, z0))
-    part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=color, kind=kind,
-                              shape=Shape((Prism(prof, z0, height, None, stock),)))
-    return replace(part, catalogue=catalogue)
+    return part_from_manifold("ring", solid, profile=None, thickness=0.0, color=STEEL, kind="ring")
 
 
 def bearing(name: str, b: Bearing, z0: float, *, tol: float, seal: str = "-2RS",
@@ -117,25 +126,45 @@ def screws(name: str, s: Screw, length: float, points: list[tuple[float, float]]
     """A set of ISO 4762 screws at ``points`` (mm), heads seated on z = z_head, shanks running down
     (``up``: heads above) by ``length``; bought, one catalogue line with its count.  Past ``grip``
     (mm, into a tapped hole) the envelope narrows to the tap drill: the thread is cut into the
-    part, so the envelope and the tapped part only touch."""
-    sign = 1.0 if up else -1.0
-    solids, prims = [], []
+    part, so the envelope and the tapped part only touch.
+
+    Screws whose heads stay apart are one screw's mesh copied to each point (the union of
+    disjoint solids is their meshes side by side); heads that overlap are united."""
     grip = length if grip is None else min(grip, length)
-    for x, y in points:
-        h0, h1 = sorted((z_head, z_head + sign * s.k))
-        spans = [(s.d / 2.0, z_head, z_head - sign * grip)]
-        if grip < length:
-            spans.append((s.tap_drill / 2.0, z_head - sign * grip, z_head - sign * length))
-        solids.append(cylinder_z(s.dk / 2.0, h0, h1, tol * FINE).translate((x, y, 0.0)))
-        prims.append(Rod(s.dk / 2.0, (x, y, h0), (x, y, h1)))
-        for r, za, zb in spans:
-            t0, t1 = sorted((za, zb))
-            solids.append(cylinder_z(r, t0, t1, tol * FINE).translate((x, y, 0.0)))
-            prims.append(Rod(r, (x, y, t0), (x, y, t1)))
-    solid = m3d.Manifold.batch_boolean(solids, m3d.OpType.Add)
-    part = part_from_manifold(name, solid, profile=None, thickness=0.0, color=SCREW_COLOR, kind="screw",
-                              shape=Shape(tuple(prims)))
+    spans = _screw_spans(s, length, z_head, up, grip)
+    prims = tuple(Rod(r, (x, y, t0), (x, y, t1)) for x, y in points for r, t0, t1 in spans)
+    shape = Shape(prims)
+    xy = np.asarray(points, dtype=float).reshape(-1, 2)
+    gaps = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2) + np.eye(len(xy)) * 1e9
+    if len(xy) > 1 and gaps.min() <= s.dk + 1e-6:
+        solids = [cylinder_z(r, t0, t1, tol * FINE).translate((x, y, 0.0)) for x, y in points for r, t0, t1 in spans]
+        part = part_from_manifold(name, m3d.Manifold.batch_boolean(solids, m3d.OpType.Add), profile=None,
+                                  thickness=0.0, color=SCREW_COLOR, kind="screw", shape=shape)
+    else:
+        one = _one_screw(spans, tol)
+        verts = np.concatenate([one.vertices + (x, y, 0.0) for x, y in xy])
+        faces = np.concatenate([one.faces + k * len(one.vertices) for k in range(len(xy))]).astype(np.int32)
+        part = Part(name=name, vertices=verts, faces=faces, profile=None, thickness=0.0, color=SCREW_COLOR,
+                    kind="screw", volume=one.volume * len(xy), dxf=False, shape=shape)
     return replace(part, catalogue=f"ISO 4762 {s.thread}x{length:g}", count=len(points))
+
+
+def _screw_spans(s: Screw, length: float, z_head: float, up: bool, grip: float) -> list[tuple[float, float, float]]:
+    """One screw's coaxial cylinders (radius, z from, z to) mm: its head, its shank to ``grip``
+    and past it the tap drill's envelope."""
+    sign = 1.0 if up else -1.0
+    h0, h1 = sorted((z_head, z_head + sign * s.k))
+    spans = [(s.d / 2.0, z_head, z_head - sign * grip)]
+    if grip < length:
+        spans.append((s.tap_drill / 2.0, z_head - sign * grip, z_head - sign * length))
+    return [(s.dk / 2.0, h0, h1), *((r, *sorted((za, zb))) for r, za, zb in spans)]
+
+
+@memo()
+def _one_screw(spans: list[tuple[float, float, float]], tol: float) -> Part:
+    """The solid of one screw on the z axis: the union of its ``spans`` (``_screw_spans``)."""
+    solid = m3d.Manifold.batch_boolean([cylinder_z(r, t0, t1, tol * FINE) for r, t0, t1 in spans], m3d.OpType.Add)
+    return part_from_manifold("screw", solid, profile=None, thickness=0.0, color=SCREW_COLOR, kind="screw")
 
 
 def spacers(name: str, od: float, id_: float, points: list[tuple[float, float]], z0: float, height: float, *,
@@ -148,11 +177,21 @@ def spacers(name: str, od: float, id_: float, points: list[tuple[float, float]],
 
 @memo(maxsize=64)
 def merged(name: str, parts: list[Part]) -> Part:
-    """Several solids of one kind as one part (disjoint pins), their shapes united."""
+    """Several solids of one kind as one part (disjoint pins), their shapes united: side by side
+    where their boxes are apart, else by a union."""
+    prims = tuple(pr for q in parts if q.shape is not None for pr in q.shape.add)
+    lo = np.array([q.vertices.min(axis=0) for q in parts])
+    hi = np.array([q.vertices.max(axis=0) for q in parts])
+    touch = np.all((lo[:, None, :] <= hi[None, :, :] + 1e-6) & (lo[None, :, :] <= hi[:, None, :] + 1e-6), axis=2)
+    if not np.any(touch & ~np.eye(len(parts), dtype=bool)):
+        starts = np.cumsum([0] + [len(q.vertices) for q in parts[:-1]])
+        return Part(name=name, vertices=np.concatenate([q.vertices for q in parts]),
+                    faces=np.concatenate([q.faces + k for q, k in zip(parts, starts)]).astype(np.int32),
+                    profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
+                    volume=float(sum(q.volume for q in parts)), dxf=False, shape=Shape(prims))
     solid = m3d.Manifold.batch_boolean([m3d.Manifold(m3d.Mesh64(vert_properties=q.vertices.copy(),
                                                                 tri_verts=q.faces.astype("uint64")))
                                         for q in parts], m3d.OpType.Add)
-    prims = tuple(pr for q in parts if q.shape is not None for pr in q.shape.add)
     return part_from_manifold(name, solid, profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
                               shape=Shape(prims))
 

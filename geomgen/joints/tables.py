@@ -14,10 +14,12 @@ SIZE_RANGES = ((0.0, 3.0), (3.0, 6.0), (6.0, 10.0), (10.0, 18.0), (18.0, 30.0), 
 """ISO 286-2's nominal size ranges (over, up to] that ``iso286.csv`` holds, mm."""
 
 
-def _rows(name: str) -> list[dict[str, str]]:
+@cache
+def _rows(name: str) -> tuple[dict[str, str], ...]:
+    """The rows of ``data/<name>``, read once (callers only read them)."""
     text = resources.files("geomgen.joints").joinpath("data", name).read_text(encoding="utf-8")
     lines = [ln for ln in text.splitlines() if ln and not ln.startswith("#")]
-    return list(csv.DictReader(io.StringIO("\n".join(lines))))
+    return tuple(csv.DictReader(io.StringIO("\n".join(lines))))
 
 
 def _floats(text: str) -> tuple[float, ...]:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from geomgen.joints.model import FRAME, reach
+from geomgen.joints.model import FRAME
 from geomgen.loads.analysis import LoadResult
 from geomgen.loads.solver import cross
 
@@ -42,6 +42,18 @@ HARDWARE = frozenset({"screw", "spacer", "bearing", "bush"})
 """Kinds of parts that ride on the joint they fasten."""
 
 
+def _side(edges: dict[str, list[tuple[int, str]]], skip: int, root: str) -> set[str]:
+    """Every part the fixed joints (``edges``: part -> [(joint index, other part)]) join to
+    ``root`` without joint ``skip``."""
+    seen, todo = {root}, [root]
+    while todo:
+        for k, q in edges.get(todo.pop(), ()):
+            if k != skip and q not in seen:
+                seen.add(q)
+                todo.append(q)
+    return seen
+
+
 def fixed_peaks(res: LoadResult, joints, kinds: dict[str, str]) -> dict[str, tuple[float, float, float]]:
     """fixed joint name -> (its peak force N, the phase deg where it occurs, its peak moment
     N m about its first seat's centre, else the held part's origin), for each fixed joint that is a bridge of its body's
@@ -49,15 +61,19 @@ def fixed_peaks(res: LoadResult, joints, kinds: dict[str, str]) -> dict[str, tup
     part -> kind)."""
     known = set(res.body) | {FRAME}
     fixed = [j for j in joints if j.kind == "fixed" and set(j.parts) <= known]
+    edges: dict[str, list[tuple[int, str]]] = {}
+    for i, j in enumerate(fixed):
+        a, b = j.parts
+        edges.setdefault(a, []).append((i, b))
+        edges.setdefault(b, []).append((i, a))
     out = {}
     for i, j in enumerate(fixed):
         a, b = j.parts
-        rest = fixed[:i] + fixed[i + 1:]
-        side = reach(rest, root=a)
+        side = _side(edges, i, a)
         if b in side:                           # on a loop of fixed joints
             continue
         if FRAME in side:
-            side = reach(rest, root=b)
+            side = _side(edges, i, b)
         if not side or all(kinds.get(q) in HARDWARE for q in side):
             continue
         held = a if a in side else b

@@ -287,13 +287,17 @@ def swept_boxes(parts: tuple[Part, ...] | list[Part], poses: dict[str, Poses]) -
     out = {}
     for q in parts:
         lo, hi = q.vertices.min(axis=0), q.vertices.max(axis=0)
-        corners = np.array([[x, y, lo[2], 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])])
-        world = np.einsum("nij,cj->nci", poses[q.name].matrices(), corners)[:, :, :3]
-        step = float(np.linalg.norm(np.diff(world, axis=0), axis=2).max()) if len(world) > 1 else 0.0
-        box = np.array([world.reshape(-1, 3).min(axis=0), world.reshape(-1, 3).max(axis=0)])
-        box[0, :2] -= step
-        box[1, :2] += step
-        box[1, 2] = box[0, 2] + (hi[2] - lo[2])
+        pose = poses[q.name]
+        c, s = pose.cos_sin
+        cx = np.array([lo[0], lo[0], hi[0], hi[0]])
+        cy = np.array([lo[1], hi[1], lo[1], hi[1]])
+        t = pose.translate
+        wx = c[:, None] * cx - s[:, None] * cy + t[:, 0:1]                  # (n, 4) corners, mm
+        wy = s[:, None] * cx + c[:, None] * cy + t[:, 1:2]
+        step = float(np.sqrt(np.diff(wx, axis=0) ** 2 + np.diff(wy, axis=0) ** 2).max()) if len(wx) > 1 else 0.0
+        z0 = float((lo[2] + t[:, 2]).min())
+        box = np.array([[wx.min() - step, wy.min() - step, z0],
+                        [wx.max() + step, wy.max() + step, z0 + (hi[2] - lo[2])]])
         out[q.name] = box
     return out
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from geomgen.memo import memo
 from geomgen.profiles.contour import Contour, rotate_points
 from geomgen.profiles.sampling import sample_curve
 
@@ -241,8 +242,10 @@ def _mirror(xy: np.ndarray) -> np.ndarray:
     return xy * np.array([1.0, -1.0])
 
 
+@memo(maxsize=64)
 def gear_outline(g: GearSpec, tol: float = 0.01) -> tuple[Contour, HalfTooth]:
-    """The whole gear outline as a counter-clockwise contour with true tip and root arcs.
+    """The whole gear outline as a counter-clockwise contour with true tip and root arcs (kept
+    for the next call with an equal gear, ``geomgen.memo``: a nudge elsewhere leaves it alone).
 
     Args:
         g: the gear.

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from functools import cache
+from functools import cache, lru_cache
 
 from geomgen.strength._tables import opt_float, rows
 
@@ -43,10 +43,12 @@ def materials() -> tuple[Material, ...]:
                           r["source"]) for r in rows("materials.csv"))
 
 
-def _words(name: str) -> set[str]:
-    return {w for w in re.split(r"[\s,;()]+", name.lower()) if w}
+@lru_cache(maxsize=1024)
+def _words(name: str) -> frozenset[str]:
+    return frozenset(w for w in re.split(r"[\s,;()]+", name.lower()) if w)
 
 
+@lru_cache(maxsize=1024)
 def material(name: str) -> Material:
     """The first row of the table all of whose key words are words of ``name``.
 
