@@ -157,7 +157,7 @@ def _screw_spans(s: Screw, length: float, z_head: float, up: bool, grip: float) 
     spans = [(s.d / 2.0, z_head, z_head - sign * grip)]
     if grip < length:
         spans.append((s.tap_drill / 2.0, z_head - sign * grip, z_head - sign * length))
-    return [(s.dk / 2.0, h0, h1), *((r, *sorted((za, zb))) for r, za, zb in spans)]
+    return [(s.dk / 2.0, h0, h1), *((r, min(za, zb), max(za, zb)) for r, za, zb in spans)]
 
 
 @memo()
