@@ -30,6 +30,10 @@ _LOCK = threading.Lock()
 """Guards every cache's bookkeeping (the builds run outside it): a worker may evaluate in threads."""
 
 
+_COMPARED: dict[type, tuple[str, ...]] = {}
+"""Each dataclass met by ``key_of``: the names of its compared fields."""
+
+
 def key_of(x: Any) -> Hashable:
     """A hashable key equal for equal values: arrays by shape, dtype and bytes; dataclasses by
     their compared fields; sequences, mappings and scalars by value.
@@ -37,8 +41,18 @@ def key_of(x: Any) -> Hashable:
     Raises:
         TypeError: a value of a type with no value key (a manifold, a callable).
     """
-    if isinstance(x, float):
+    t = type(x)
+    if t is float:
         return ("float", x.hex())                        # -0.0 is not 0.0: its results' zeros differ
+    if t is tuple or t is list:
+        return (t.__name__, tuple(map(key_of, x)))
+    if t is int or t is str or t is bool:
+        return (t.__name__, x)
+    names = _COMPARED.get(t)
+    if names is not None:                                # a dataclass met before
+        return (t.__qualname__, tuple(key_of(getattr(x, n)) for n in names))
+    if isinstance(x, float):
+        return ("float", x.hex())
     if x is None or isinstance(x, (bool, int, str, bytes)):
         return (type(x).__name__, x)
     if isinstance(x, np.ndarray):
@@ -46,8 +60,8 @@ def key_of(x: Any) -> Hashable:
     if isinstance(x, np.generic):
         return ("np", x.dtype.str, x.tobytes())
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
-        return (type(x).__qualname__,
-                tuple(key_of(getattr(x, f.name)) for f in dataclasses.fields(x) if f.compare))
+        _COMPARED[t] = tuple(f.name for f in dataclasses.fields(x) if f.compare)
+        return key_of(x)
     if isinstance(x, (tuple, list)):
         return (type(x).__name__, tuple(key_of(v) for v in x))
     if isinstance(x, dict):

@@ -19,7 +19,7 @@ from geomgen.joints.model import FRAME, reach
 from geomgen.loads.links import Link
 from geomgen.loads.mass import NOT_MACHINE, MassProps, mass_props
 from geomgen.loads.motion import Kinematics, kinematics, local_point
-from geomgen.loads.solver import Load, Solution, body_of, required, solve
+from geomgen.loads.solver import Load, Solution, body_of, required, solve, system
 from geomgen.mechanisms.assembly import Assembly
 from geomgen.params.errors import ParamError
 from geomgen.strength.materials import materials as table
@@ -187,11 +187,12 @@ def analyse(assembly: Assembly, params: object, model_fn: ModelFn, materials: di
         for x in (ln.a, ln.b):
             if x != FRAME and x not in body:
                 body[x] = FRAME if not kin.has(x) else x
-    first = solve(model.links, body, need, known)
+    eq = system(model.links, body, need)
+    first = solve(model.links, body, need, known, equations=eq)
     extra = _secondary(kin, model.links, first, ideal)
-    sol = solve(model.links, body, need, known + extra)
+    sol = solve(model.links, body, need, known + extra, equations=eq)
     if not ideal:                                   # friction from the loads with friction
         extra = _secondary(kin, model.links, sol, ideal)
-        sol = solve(model.links, body, need, known + extra)
+        sol = solve(model.links, body, need, known + extra, equations=eq)
     power = [link_power(kin, ln, w) for ln, w in zip(model.links, sol.wrench)]
     return LoadResult(kin, every, model, sol.wrench, power, sol.residual, ideal, known + extra, need, body)

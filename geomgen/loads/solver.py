@@ -86,13 +86,27 @@ class Solution:
     residual: float
 
 
-def solve(links: list[Link], body: dict[str, str], need: dict[str, tuple[np.ndarray, np.ndarray]],
-          loads: list[Load]) -> Solution:
-    """The links' wrenches at every frame that balance each body (see the module).
+@dataclass(frozen=True)
+class System:
+    """The bodies' equations at every frame, A x = rhs, before the known loads: what the three
+    solves of one analysis (ideal, with the meshes' radial forces, with friction) share.
 
-    Raises:
-        ValueError: a link names a part with no body.
+    Attributes:
+        A: (n, r, u) the links' unknowns in each body's three equations.
+        row: body -> its first equation's row.
+        need: (n, r) what the bodies' motion requires.
+        inverse: (n, u, r) A's inverse where A is square and regular at every frame, else its
+            pseudo-inverse (the least-norm least-squares solution).
     """
+
+    A: np.ndarray
+    row: dict[str, int]
+    need: np.ndarray
+    inverse: np.ndarray
+
+
+def system(links: list[Link], body: dict[str, str], need: dict[str, tuple[np.ndarray, np.ndarray]]) -> System:
+    """The equations of ``solve`` with no known load, factored once."""
     bodies = sorted({body[p] for p in need if body[p] != FRAME} |
                     {body[x] for ln in links for x in (ln.a, ln.b) if x != FRAME and body.get(x, FRAME) != FRAME})
     row = {b: 3 * i for i, b in enumerate(bodies)}
@@ -118,14 +132,27 @@ def solve(links: list[Link], body: dict[str, str], need: dict[str, tuple[np.ndar
             r = row[body[part]]
             rhs[:, r:r + 2] += f
             rhs[:, r + 2] += m
+    return System(A, row, rhs, _inverse(A))
+
+
+def solve(links: list[Link], body: dict[str, str], need: dict[str, tuple[np.ndarray, np.ndarray]],
+          loads: list[Load], *, equations: System | None = None) -> Solution:
+    """The links' wrenches at every frame that balance each body (see the module); ``equations``:
+    ``system(links, body, need)`` when the caller holds it.
+
+    Raises:
+        ValueError: a link names a part with no body.
+    """
+    eq = system(links, body, need) if equations is None else equations
+    rhs = eq.need.copy()
     for ld in loads:
         if body[ld.part] != FRAME:
-            r = row[body[ld.part]]
+            r = eq.row[body[ld.part]]
             rhs[:, r:r + 2] -= ld.force
             rhs[:, r + 2] -= cross(ld.point, ld.force) + (0.0 if ld.moment is None else ld.moment)
-    x = _least_squares(A, rhs)
+    x = np.einsum("nij,nj->ni", eq.inverse, rhs)
     scale = max(float(np.abs(rhs).max()), 1e-12)
-    residual = float(np.abs(np.einsum("nij,nj->ni", A, x) - rhs).max()) / scale
+    residual = float(np.abs(np.einsum("nij,nj->ni", eq.A, x) - rhs).max()) / scale
     out, col = [], 0
     for ln in links:
         k = ln.basis.shape[1]
@@ -134,28 +161,25 @@ def solve(links: list[Link], body: dict[str, str], need: dict[str, tuple[np.ndar
     return Solution(out, residual)
 
 
-def _least_squares(A: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """x (n, u) minimising |A x - rhs| at every frame, A (n, r, u), rhs (n, r): one batched
-    solve where A is square and regular (a determinate mechanism), else the least-norm
-    least-squares solution."""
-    if A.shape[1] == A.shape[2]:
-        try:
-            return np.linalg.solve(A, rhs[:, :, None])[:, :, 0]
-        except np.linalg.LinAlgError:
-            pass
-    return np.einsum("nij,nj->ni", _pinv(A), rhs)
-
-
-_LAST_PINV: list[tuple[np.ndarray, np.ndarray]] = []
-"""The last (A, pinv(A)): ``analyse`` solves the same links three times over (ideal, with the
-meshes' radial forces, with friction), changing only the loads."""
-
-
-def _pinv(A: np.ndarray) -> np.ndarray:
-    """The batched pseudo-inverse of A (n, r, u), kept for the next call with an equal A."""
-    held = _LAST_PINV[0] if _LAST_PINV else None          # read once: another thread may replace it
+def _inverse(A: np.ndarray) -> np.ndarray:
+    """(n, u, r): the inverse of each A (n, r, u) where A is square and regular (a determinate
+    mechanism), else the batched pseudo-inverse: x = inverse rhs solves |A x - rhs| least.
+    The last one is kept for an equal A (a nudge that moves masses, not links)."""
+    held = _LAST[0] if _LAST else None                  # read once: another thread may replace it
     if held is not None and held[0].shape == A.shape and np.array_equal(held[0], A):
         return held[1]
-    inv = np.linalg.pinv(A)
-    _LAST_PINV[:] = [(A.copy(), inv)]
+    inv = None
+    if A.shape[1] == A.shape[2]:
+        try:
+            inv = np.linalg.inv(A)
+        except np.linalg.LinAlgError:
+            pass
+    if inv is None:
+        inv = np.linalg.pinv(A)
+    inv.flags.writeable = False
+    _LAST[:] = [(A.copy(), inv)]
     return inv
+
+
+_LAST: list[tuple[np.ndarray, np.ndarray]] = []
+"""The last (A, its inverse)."""

@@ -305,6 +305,9 @@ def swept_boxes(parts: tuple[Part, ...] | list[Part], poses: dict[str, Poses]) -
 def near_pairs(pairs: list[PairSpec], boxes: dict[str, np.ndarray]) -> list[PairSpec]:
     """The pairs whose parts' swept boxes (``swept_boxes``) come within ``APART_MM``; the others
     never meet over the cycle."""
-    def near(a: np.ndarray, b: np.ndarray) -> bool:
-        return bool(np.all(a[0] <= b[1] + APART_MM) and np.all(b[0] <= a[1] + APART_MM))
-    return [q for q in pairs if near(boxes[q.a], boxes[q.b])]
+    if not pairs:
+        return []
+    a = np.array([boxes[q.a] for q in pairs])                   # (k, 2, 3)
+    b = np.array([boxes[q.b] for q in pairs])
+    near = np.all(a[:, 0] <= b[:, 1] + APART_MM, axis=1) & np.all(b[:, 0] <= a[:, 1] + APART_MM, axis=1)
+    return [q for q, keep in zip(pairs, near) if keep]
