@@ -67,3 +67,30 @@ def test_planets_mesh_the_sun_without_overlap(seedmeter_assembly):
     m = seedmeter_assembly.placements[name].matrix()
     turned = to_manifold(seedmeter_assembly.part(name)).rotate((0.0, 0.0, 180.0 / 39)).transform(m[:3, :])
     assert (sun ^ turned).volume() > 10.0
+
+
+@pytest.mark.parametrize("length", [16.0, 30.0, 95.0, 150.0])
+def test_a_manifold_of_any_needle_length_is_the_booleans_solid(length):
+    """The manifold's mesh is its reference needles' with the tips moved to ``length``: the same
+    vertices, volume and closed surface as the booleans give for that length."""
+    import numpy as np
+
+    from geomgen.parts.manifold import needle_manifold, needle_manifold_part
+    dims = dict(d_inner=20.0, wall=2.0, z0=-40.0, z1=40.0, needle_z=[-35.0, 35.0], L=length, d_bore=10.0,
+                needle_wall=1.0, cap=1.5, D_x=2.0)
+    part = needle_manifold_part(**dims, tol=0.01, color=(1.0, 1.0, 1.0))
+    solid = needle_manifold(**dims, tol=0.01).to_mesh64()
+    booleans = np.unique(np.round(np.asarray(solid.vert_properties)[:, :3], 9), axis=0)
+    assert np.array_equal(np.unique(np.round(part.vertices, 9), axis=0), booleans)
+    mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    assert part.volume == pytest.approx(needle_manifold(**dims, tol=0.01).volume(), rel=1e-12)
+    assert mesh.volume == pytest.approx(part.volume, rel=1e-12)
+    assert part.vertices[:, 0].max() == pytest.approx(length, abs=1e-9)
+
+
+def test_a_needle_too_short_to_leave_the_tube_is_refused():
+    from geomgen.parts.manifold import needle_manifold_part
+    with pytest.raises(ValueError, match="too short"):
+        needle_manifold_part(d_inner=20.0, wall=2.0, z0=-40.0, z1=40.0, needle_z=[0.0], L=12.5, d_bore=10.0,
+                             needle_wall=1.0, cap=1.5, D_x=2.0, tol=0.01, color=(1.0, 1.0, 1.0))

@@ -35,9 +35,9 @@ from geomgen.memo import memo
 from geomgen.mechanisms.traces import seedmeter_traces
 from geomgen.params.errors import GeometryError
 from geomgen.params.seedmeter import SeedMeterParams
-from geomgen.parts.manifold import needle_manifold, needle_manifold_shape
+from geomgen.parts.manifold import needle_manifold_part
 from geomgen.parts.shape import StockCut, prism_shape
-from geomgen.parts.solid import Part, extrude_plate, part_from_manifold
+from geomgen.parts.solid import Part, extrude_plate
 from geomgen.profiles.contour import Circle, Contour, PlateProfile, circle_contour
 from geomgen.profiles.gear import GearSpec, HalfTooth, gear_outline, gear_specs, min_teeth_without_undercut, radii
 from geomgen.profiles.gearpair import (check_centre_distance, contact_ratio, measure_backlash,
@@ -317,8 +317,7 @@ def _manifold_part(tol: float, **dims: Any) -> Part:
     Raises:
         ValueError: the needles do not fit the manifold.
     """
-    return part_from_manifold("manifold", needle_manifold(**dims, tol=tol), profile=None, thickness=0.0,
-                              color=MANIFOLD_COLOR, kind="manifold", shape=needle_manifold_shape(**dims))
+    return needle_manifold_part(**dims, tol=tol, color=MANIFOLD_COLOR)
 
 
 def _named_parts(n: int, plates: dict[str, Part], manifolds: dict[int, Part]) -> list[Part]:

@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
-import manifold3d as m3d
+from typing import Any
 
+import manifold3d as m3d
+import numpy as np
+
+from geomgen.memo import memo
 from geomgen.parts.shape import Primitive, Rod, Shape, StockCut
-from geomgen.parts.solid import cylinder_x, cylinder_z
+from geomgen.parts.solid import Part, cylinder_x, cylinder_z, part_from_manifold
+
+REF_REACH = 2.0
+"""How far past the tube's outside the reference needles' bores run, mm (``needle_manifold_part``)."""
 
 
 def needle_manifold(*, d_inner: float, wall: float, z0: float, z1: float, needle_z: list[float],
@@ -22,12 +29,7 @@ def needle_manifold(*, d_inner: float, wall: float, z0: float, z1: float, needle
     """
     r_in, r_out = d_inner / 2.0, d_inner / 2.0 + wall
     rn_in, rn_out = d_bore / 2.0, d_bore / 2.0 + needle_wall
-    if L - cap <= r_out:
-        raise ValueError("needles too short to leave the manifold tube")
-    if rn_out >= r_out:
-        raise ValueError("needle wider than the manifold tube")
-    if D_x >= d_bore:
-        raise ValueError("suction hole wider than the needle bore")
+    _fits(r_out, rn_out, L, cap, d_bore, D_x)
     solid = cylinder_z(r_out, z0, z1, tol)
     for z in needle_z:
         solid = solid + cylinder_x(rn_out, 0.0, L, tol, z=z)
@@ -36,6 +38,51 @@ def needle_manifold(*, d_inner: float, wall: float, z0: float, z1: float, needle
         cut = cut + cylinder_x(rn_in, 0.0, L - cap, tol, z=z)
         cut = cut + cylinder_x(D_x / 2.0, L - cap - 1.0, L + 1.0, tol, z=z)
     return solid - cut
+
+
+def _fits(r_out: float, rn_out: float, L: float, cap: float, d_bore: float, D_x: float) -> None:
+    if L - cap <= r_out:
+        raise ValueError("needles too short to leave the manifold tube")
+    if rn_out >= r_out:
+        raise ValueError("needle wider than the manifold tube")
+    if D_x >= d_bore:
+        raise ValueError("suction hole wider than the needle bore")
+
+
+def needle_manifold_part(*, d_inner: float, wall: float, z0: float, z1: float, needle_z: list[float],
+                         L: float, d_bore: float, needle_wall: float, cap: float, D_x: float, tol: float,
+                         color: tuple[float, float, float]) -> Part:
+    """``needle_manifold`` as a part with its exact shape (``needle_manifold_shape``); same
+    arguments, mm.
+
+    Its mesh is that of reference needles whose bores end ``REF_REACH`` past the tube, with
+    the vertices of the tips (every vertex past the tube: the needles meet the tube within its
+    radius, and the bores' and holes' ends lie in the tips) moved along x to the needles'
+    length.  Past the tube a needle is a prism along x, so this is the solid the booleans give
+    for that length, facet for facet; only the reference is built by booleans, once for every
+    length (a designer dragging the length waits for no boolean).
+
+    Raises:
+        ValueError: the needles do not fit the manifold.
+    """
+    r_out = d_inner / 2.0 + wall
+    _fits(r_out, d_bore / 2.0 + needle_wall, L, cap, d_bore, D_x)
+    dims: dict[str, Any] = dict(d_inner=d_inner, wall=wall, z0=z0, z1=z1, needle_z=needle_z, d_bore=d_bore,
+                                needle_wall=needle_wall, cap=cap, D_x=D_x)
+    ref_L = r_out + cap + REF_REACH
+    ref = _reference(tol, color, ref_L, **dims)
+    verts = np.array(ref.vertices)
+    verts[verts[:, 0] > r_out + REF_REACH / 4.0, 0] += L - ref_L
+    tri = verts[ref.faces]
+    volume = float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
+    return Part(name="manifold", vertices=verts, faces=ref.faces, profile=None, thickness=0.0, color=color,
+                kind="manifold", volume=volume, dxf=False, shape=needle_manifold_shape(L=L, **dims))
+
+
+@memo(maxsize=8)
+def _reference(tol: float, color: tuple[float, float, float], L: float, **dims: Any) -> Part:
+    return part_from_manifold("manifold", needle_manifold(L=L, tol=tol, **dims), profile=None, thickness=0.0,
+                              color=color, kind="manifold")
 
 
 def needle_manifold_shape(*, d_inner: float, wall: float, z0: float, z1: float, needle_z: list[float],
