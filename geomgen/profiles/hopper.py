@@ -58,19 +58,47 @@ def needle_sweep(R1: float, L: float, needle_radius: float, phi0_deg: float, *,
     Each pose is the needle as a flat-ended strip from the manifold axis to the tip.  The growth
     is applied to each pose before the union: growing a union is the union of the grown poses
     (a Minkowski sum distributes over a union), and 1441 small outlines are grown far faster
-    than the union's long one.
+    than the union's long one.  A strip and a grown strip (a rectangle with a quarter circle
+    round each corner, as a buffer draws it) are written down directly, not buffered.
     """
     c, tips = _needle_lines(R1, L, phi0_deg, step_deg, psi_range, ratio)
-    strips = shapely.buffer(shapely.linestrings(np.stack([c, tips], axis=1)), needle_radius, cap_style="flat")
+    strips = shapely.polygons(_rounded_strips(c, tips, needle_radius, 0.0))
+    keep = np.ones(len(c), dtype=bool)
     if within is not None and grow > 0.0:
         # only a strip within ``grow`` of the region can reach it grown (its round corners lie
         # inside the true disc): the same poses kept, a third of them grown
-        strips = strips[shapely.dwithin(strips, within, grow * (1.0 + 1e-9) + 1e-9)]
+        keep = shapely.dwithin(strips, within, grow * (1.0 + 1e-9) + 1e-9)
     if grow > 0.0:
-        strips = shapely.buffer(strips, grow, quad_segs=16)
+        strips = shapely.polygons(_rounded_strips(c[keep], tips[keep], needle_radius, grow))
     if within is not None:
         strips = strips[shapely.intersects(strips, within)]
     return shapely.union_all(strips)
+
+
+QUAD_SEGS = 16
+"""Segments of each quarter circle of a grown strip."""
+
+
+def _rounded_strips(a: np.ndarray, b: np.ndarray, half_width: float, grow: float) -> np.ndarray:
+    """(n, k, 2) closed clockwise rings, mm: the strip of ``half_width`` along each segment
+    a (n, 2) to b (n, 2), flat at both ends, grown by ``grow`` with a quarter circle of
+    ``QUAD_SEGS`` segments round each corner (k = 5 ungrown, 4 (QUAD_SEGS + 1) + 1 grown)."""
+    u = b - a
+    u = u / np.linalg.norm(u, axis=1)[:, None]
+    n = np.column_stack([-u[:, 1], u[:, 0]])                   # left of a -> b
+    w = half_width * n
+    # clockwise from a's left corner: each corner's arc turns from the outward normal of the
+    # edge before it to that of the edge after it
+    corners = [(a + w, n, -u), (b + w, u, n), (b - w, -n, u), (a - w, -u, -n)]
+    if grow <= 0.0:
+        return np.stack([a + w, b + w, b - w, a - w, a + w], axis=1)
+    t = np.linspace(0.0, 0.5 * np.pi, QUAD_SEGS + 1)
+    arcs = []
+    for p, d0, d1 in corners:
+        ang = np.cos(t)[None, :, None] * d1[:, None, :] + np.sin(t)[None, :, None] * d0[:, None, :]
+        arcs.append(p[:, None, :] + grow * ang)
+    ring = np.concatenate(arcs, axis=1)
+    return np.concatenate([ring, ring[:, :1]], axis=1)
 
 
 def lowest_strip_point(R1: float, L: float, needle_radius: float, phi0_deg: float, *, step_deg: float = 0.25,
