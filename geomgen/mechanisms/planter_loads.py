@@ -183,7 +183,9 @@ def edge_crossings(vertices: np.ndarray, faces: np.ndarray, y0: float, heights: 
     """(points (p, 2) as (x, z) mm, plane index (p,)): where the edges of a mesh (vertices (n, 3) mm,
     faces (k, 3)) meet the planes y = y0 + heights (mm, ascending), an edge lying in a plane by both
     its ends."""
-    e = np.unique(np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1), axis=0)
+    pairs = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1).astype(np.int64)
+    code = np.unique(pairs[:, 0] * len(vertices) + pairs[:, 1])          # each edge once, in (a, b) order
+    e = np.column_stack([code // len(vertices), code % len(vertices)])
     ya, yb = vertices[e[:, 0], 1] - y0, vertices[e[:, 1], 1] - y0
     first = np.searchsorted(heights, np.minimum(ya, yb), side="left")
     n = np.maximum(np.searchsorted(heights, np.maximum(ya, yb), side="right") - first, 0)
