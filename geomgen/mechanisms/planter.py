@@ -214,15 +214,13 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     # arm 2 is arm 1 half a turn later: its cam, lever and jaws run 180 deg behind
     st = arm_state(p, ph - 180.0 * (k - 1))
     ang = np.radians(-ph + 180.0 * (k - 1))
-    B = lay.Rd * np.column_stack([np.cos(ang), np.sin(ang)])
     I = lay.a1 * np.column_stack([np.cos(ang), np.sin(ang)])
     out[f"idler_{k}"] = Poses(np.column_stack([I, np.full(n, z0)]), lay.mesh_sun[k - 1] - lay.idler_ratio * ph)
-    # the arm turns as the planet does: (1 - z_sun / z_planet) of the carrier's turn
-    arm_turn = -lay.ratio * ph
+    B, arm_turn = _arm_frame(lay, k, ph)
     out[f"arm{k}/planet_gear"] = Poses(np.column_stack([B, np.full(n, z0)]), lay.mesh_planet[k - 1] + arm_turn)
     zero = np.zeros(n)
     out[f"arm{k}/arm_plate"] = Poses(np.column_stack([B, zero]), arm_turn)
-    out[f"arm{k}/funnel"] = Poses(np.column_stack([B, zero]), arm_turn)
+    out[f"arm{k}/funnel"] = Poses(np.column_stack([B, zero]), arm_turn)          # as ``funnel_motion``
     out[f"arm{k}/funnel_bracket"] = out[f"arm{k}/funnel_bracket_screws"] = out[f"arm{k}/funnel"]
     if lay.spring is not None:
         # from the arm plate's pin to the back lever's, stretched as the jaws open
@@ -254,6 +252,21 @@ def _arm_poses(p: PlanterParams, lay: Layout, k: int, ph: np.ndarray, out: dict[
     out[f"arm{k}/front_lug_screws"] = out[f"arm{k}/front_lug_spacers"] = Poses(dpos, front)
     out[f"arm{k}/front_duckbill_plate"] = Poses(dpos, front)
     out[f"arm{k}/front_duckbill"] = Poses(dpos, front)
+
+
+def _arm_frame(lay: Layout, k: int, ph: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Arm k's pivot B (n, 2) mm and turn (n,) deg at the phases (n,) deg: the arm turns as its
+    planet does, (1 - z_sun / z_planet) of the carrier's turn."""
+    ang = np.radians(-ph + 180.0 * (k - 1))
+    return lay.Rd * np.column_stack([np.cos(ang), np.sin(ang)]), -lay.ratio * ph
+
+
+def funnel_motion(lay: Layout, phase_deg: np.ndarray) -> dict[str, Poses]:
+    """Arm 1's funnel's poses alone at the phases (n,) deg, as ``planter_motion`` places it: what
+    the plug's catch follows, without every other part's."""
+    ph = np.asarray(phase_deg, dtype=float)
+    B, arm_turn = _arm_frame(lay, 1, ph)
+    return {"arm1/funnel": Poses(np.column_stack([B, np.zeros(len(ph))]), arm_turn)}
 
 
 def planter_motion(p: PlanterParams, lay: Layout, phase_deg: np.ndarray) -> dict[str, Poses]:
@@ -520,9 +533,10 @@ def build(p: PlanterParams) -> Assembly:
     plug_parts, plug_info = _plugs(p, paths)
     parts = [*_train_parts(p, specs, layers, plan, [*car_holes, *drive.carrier_taps(dp)]),
              *drive.drive_parts(dp, p.output.tolerance), *arm_parts[1].values(), *arm_parts[2].values(), *plug_parts]
-    motion = partial(drive.with_drive, partial(planter_motion, p, _layout(p, g, a1, plug_info, omega, spring)), dp)
+    lay = _layout(p, g, a1, plug_info, omega, spring)
+    motion = partial(drive.with_drive, partial(planter_motion, p, lay), dp)
     metrics, references = planter_metrics(p, g, paths, state0, omega)
-    _add_catch(metrics, catch_metrics(p, g, layers.sheet, motion, omega))
+    _add_catch(metrics, catch_metrics(p, g, layers.sheet, partial(funnel_motion, lay), omega))
     # the poses over a turn, once, for the spring's path and the arms' discs
     poses = motion(state_phases)
     gap, at = pj.spring_path_gap(arm_parts[1]["front_duckbill_plate"], poses, state_phases, spring)
