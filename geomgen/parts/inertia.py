@@ -10,14 +10,20 @@ from __future__ import annotations
 import numpy as np
 import trimesh
 
-from geomgen.memo import memo
+from geomgen.memo import by_identity, memo
 
 
-@memo(maxsize=512)
+@by_identity(maxsize=512)
 def mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
     """(volume mm^3, centre (x, y, z) mm, I_zz about the centre per unit density mm^5) of the
     closed mesh ``vertices`` (n, 3) mm, ``faces`` (m, 3); zero centre and inertia if it has no
-    volume.  Keying a mesh costs about a tenth of weighing it."""
+    volume.  The very arrays met again (a part kept by its builder, renamed per arm) are not
+    even keyed; equal ones are not weighed again (keying a mesh costs a tenth of weighing it)."""
+    return _weighed(vertices, faces)
+
+
+@memo(maxsize=512)
+def _weighed(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
     mesh = trimesh.Trimesh(vertices, faces, process=False)
     volume = float(mesh.volume)
     centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
