@@ -132,3 +132,14 @@ def test_a_bought_part_weighs_its_catalogue_mass_or_says_it_is_estimated():
     pickup = registry.get("pickup").build(load_params(TEMPLATES / "pickup.toml"))
     barrel = mass_props(pickup.part("cylinder_I"), "catalogue")
     assert barrel.source.startswith("estimated") and barrel.mass_kg > 0
+
+
+def test_a_fixed_joints_wrench_sums_its_side_in_one_order(seedmeter_params):
+    """The wrench a fixed joint puts on its side is the same bits whatever order the side's
+    parts come in (a set's order moves with Python's hash seed: report.json must not)."""
+    from geomgen.loads.fixed import _wrench_on
+    res = build(seedmeter_params).loads.result
+    side = sorted(res.need)
+    f1, m1 = _wrench_on(res, side)
+    f2, m2 = _wrench_on(res, side[::-1])
+    assert np.array_equal(f1, f2) and np.array_equal(m1, m2)

@@ -23,7 +23,7 @@ def _wrench_on(res: LoadResult, side: set[str]) -> tuple[np.ndarray, np.ndarray]
     """(force (n, 2) N, moment about the origin (n,) N m) the fixed joint must put on ``side``."""
     n = len(res.kin.phases_deg)
     f, m = np.zeros((n, 2)), np.zeros(n)
-    for part in side:
+    for part in sorted(side):                   # a set: summed in a fixed order
         if part in res.need:
             f, m = f + res.need[part][0], m + res.need[part][1]
     for ld in res.loads:

@@ -98,8 +98,15 @@ def hopper_fixing(p, zl: dict[str, tuple[float, float]], section, sun: SunFixing
     t = p.hopper.wall
     ring_r = p.gear_train.R1 - p.manifold.d_inner / 2.0 - p.manifold.wall
 
+    rooms: dict[str, shapely.Geometry] = {}
+
+    def room(q: Screw) -> shapely.Geometry:                 # the chosen screw's is asked for twice
+        if q.thread not in rooms:
+            rooms[q.thread] = _room(section.trough, section.end_plate, ring_r, q)
+        return rooms[q.thread]
+
     def misfit(q: Screw) -> str | None:
-        if _trough_points(_room(section.trough, section.end_plate, ring_r, q), q) is None:
+        if _trough_points(room(q), q) is None:
             return (f"the trough's walls leave no room for two tapped holes with {WEB:g} mm round them and heads "
                     f"{RING_ROOM:g} mm inside the manifolds' ring")
         return None
@@ -107,7 +114,7 @@ def hopper_fixing(p, zl: dict[str, tuple[float, float]], section, sun: SunFixing
         st, why_t = pick_screw(p.hardware.screw, misfit, preferred="M4", what="the hopper's end plate screws")
     except ValueError as exc:
         raise GeometryError(str(exc), key="hardware.screw", allowed="a smaller thread, or leave it out") from None
-    pts = _trough_points(_room(section.trough, section.end_plate, ring_r, st), st)
+    pts = _trough_points(room(st), st)
     assert pts is not None
     lt = hardware.screw_length(st, t, tapped=True)
     ss = sun.screw
