@@ -213,3 +213,61 @@ def test_a_planet_bounded_by_its_orbit_but_nearest_elsewhere_is_left_to_the_gene
         least = min(least, fcl.distance(o[0], o[1], fcl.DistanceRequest(), fcl.DistanceResult()))
     assert c <= least + 1e-9 and least == pytest.approx(m, abs=tolerance(m))
     assert r.queries.path == 0 and r.queries.bound < 1000
+
+
+def test_a_swing_through_part_of_a_turn_is_bounded_by_its_arcs():
+    """A bar swinging 10 deg about an axis, a block 60 deg round from it: over a whole turn the
+    bar would hit the block, so their (r, z) images meet; over its swing their arcs keep apart,
+    and the bound is never above the distance sampled every 0.05 deg of the swing."""
+    bar = _mesh(m3d.Manifold.cube((35.0, 4.0, 4.0)).translate((5.0, -2.0, -2.0)))       # 5 to 40 mm along +x
+    block = _mesh(m3d.Manifold.cube((10.0, 10.0, 4.0)).translate((-5.0, -5.0, -2.0))
+                  .translate((25.0 * math.cos(math.radians(70.0)), 25.0 * math.sin(math.radians(70.0)), 0.0)))
+    turns = np.radians(np.linspace(0.0, 10.0, 201))
+    pa = _poses(np.zeros(201), np.zeros(201), np.zeros(201))
+    pb = _poses(np.zeros(201), np.zeros(201), np.degrees(turns))
+    lo, hi = revolution.turn_range(pa, pb)
+    assert lo < 0.0 < math.radians(10.0) < hi < math.radians(10.1)
+    axis = np.zeros(2)
+    boxes_a, boxes_b = revolution.rz_boxes(*block, axis), revolution.rz_boxes(*bar, axis)
+    assert revolution.box_distance(boxes_a, boxes_b) == 0.0            # a whole turn would meet
+    bound = revolution.sector_distance(boxes_a, revolution.arcs(*block, axis), boxes_b, revolution.arcs(*bar, axis),
+                                       (lo, hi), 50.0)
+    least = _sampled_min(*block, *bar, np.degrees(turns), (0.0, 0.0))
+    assert 3.0 < bound <= least + 1e-9 and least < 20.0
+    # swung the other way, away from the block, it keeps further; swung 45 deg it may reach it
+    arcs = (revolution.arcs(*block, axis), revolution.arcs(*bar, axis))
+    away = revolution.sector_distance(boxes_a, arcs[0], boxes_b, arcs[1], (-hi, -lo), 50.0)
+    assert bound < away <= _sampled_min(*block, *bar, -np.degrees(turns), (0.0, 0.0)) + 1e-9
+    assert revolution.sector_distance(boxes_a, arcs[0], boxes_b, arcs[1], (0.0, math.radians(45.0)), 50.0) == 0.0
+
+
+def test_a_triangle_round_the_axis_spans_every_angle():
+    v = np.array([[1.0, 0.0, 0.0], [-1.0, 1.0, 0.0], [-1.0, -1.0, 0.0], [3.0, 1.0, 0.0], [4.0, 1.0, 0.0]])
+    f = np.array([[0, 1, 2], [0, 3, 4]])
+    arc = revolution.arcs(v, f, np.zeros(2))
+    assert np.isinf(arc[0]).all() and np.isfinite(arc[1]).all()
+    assert arc[1, 0] <= 0.0 and arc[1, 1] == pytest.approx(math.atan2(1.0, 3.0), abs=1e-8)
+
+
+def test_the_pickups_cylinder_on_its_trunnion_is_certified_in_one_query():
+    """Cylinder I swings 1.4 deg on its trunnion in its bracket, 0.5 mm from its cheeks: its arcs
+    certify it with one distance query (381 and a 0.491 mm certificate by the walk), and FCL over
+    the cycle never finds it nearer than the certificate."""
+    from pathlib import Path
+
+    from geomgen.params import load_params
+    from geomgen.pipeline import build
+    a = build(load_params(Path(__file__).resolve().parent.parent / "templates" / "pickup.toml"))
+    for other in ("cylinder_bracket", "cylinder_bracket_screws"):
+        pair = PairSpec("cylinder_I", other)
+        r = sweep(replace(a, pairs=(pair,)), np.arange(0.0, a.cycle_deg, 1.0))[0]
+        m, c = r.min_clearance_mm, r.certified_min_mm
+        assert not r.collides and certified_floor(m) <= c <= m and m - c <= tolerance(m) / 50.0
+        assert r.queries.distance == 1 and r.queries.path == 0
+        poses = a.motion(np.arange(0.0, a.cycle_deg, 0.5))
+        objs = [(_fcl(a.part(n).vertices, a.part(n).faces), poses[n].matrices()) for n in (pair.a, pair.b)]
+        least = math.inf
+        for k in range(len(objs[0][1])):
+            o = [fcl.CollisionObject(g, fcl.Transform(ms[k][:3, :3], ms[k][:3, 3])) for g, ms in objs]
+            least = min(least, fcl.distance(o[0], o[1], fcl.DistanceRequest(), fcl.DistanceResult()))
+        assert c <= least + 1e-9 and least == pytest.approx(m, abs=tolerance(m))

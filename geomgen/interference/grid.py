@@ -114,7 +114,16 @@ class Grid:
             key = (id(body.part.vertices), axis.tobytes(), shift)     # exact: no pair's result hangs on another's
             self._kept(key, revolution.rz_boxes, body.part.vertices, body.part.faces, axis, shift)
             keys.append(key)
-        return self._image_bound(keys[0], keys[1], target, cell)
+        full = self._image_bound(keys[0], keys[1], target, cell)
+        turn = revolution.turn_range(pa, pb)
+        if full >= target or target > revolution.SECTOR_REACH_MM or turn[1] - turn[0] > revolution.MAX_SWING_RAD:
+            return full
+        # a swing through part of a turn: the arcs keep apart what the whole turn's images cannot
+        # (weighed up to past the distance measured, target + its tolerance, so the bound is the arcs')
+        swept = [self._kept(("arcs",) + key, revolution.arcs, body.part.vertices, body.part.faces, axis)
+                 for key, body, axis in zip(keys, (a, b), axes)]
+        return max(full, revolution.sector_distance(self._rz[keys[0]], swept[0], self._rz[keys[1]], swept[1],
+                                                    turn, 1.1 * target + 0.02))
 
     def _image_bound(self, a: tuple, b: tuple, target: float, cell: float) -> float:
         """A lower bound (mm) on the distance of the images kept under keys a and b: their boxes

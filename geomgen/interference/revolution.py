@@ -15,6 +15,12 @@ the other part (a planet seen from the housing), is bounded the same way about t
 axis: a point at rho from its own axis, that axis R from the carrier's, lies between |R - rho|
 and R + rho from the carrier's axis at every phase (``orbit_boxes``).
 
+A part that only swings through part of a turn (a cylinder on its trunnion, 1.4 deg) is
+bounded in (r, phi, z): each triangle's image also keeps the arc of angles phi it spans about
+the axis, the moving part's arcs widened by the angles it turns through (``turn_range``), and
+two boxes whose arcs stay apart by an angle gap are at least sqrt(dr^2 + dz^2 + 2 r_a r_b
+(1 - cos gap)) apart, r_a and r_b their least radii (``sector_distance``).
+
 Pure numpy and shapely on a part's own mesh; nothing here queries FCL.
 """
 
@@ -31,6 +37,13 @@ PAD_MM = 1e-6
 """Each image box is grown by this much (mm), so that rounding can only lower the bound."""
 FIT_PHASES = 64
 """Phases the axis is fitted at (it is then checked at every phase)."""
+PAD_RAD = 1e-9
+"""Each arc is grown by this much (rad), so that rounding can only lower the bound."""
+MAX_SWING_RAD = np.pi / 2.0
+"""A part turning through more than this is left to the full turn's images."""
+SECTOR_REACH_MM = 5.0
+"""Arcs are weighed only for parts nearer than this (mm): their images' boxes within it are few,
+and a pair further apart is certified to 2 % of its distance by the walk in a few queries."""
 
 
 def fixed_axis(pa: Poses, pb: Poses) -> tuple[np.ndarray, np.ndarray] | None:
@@ -116,3 +129,52 @@ def box_distance(boxes_a: np.ndarray, boxes_b: np.ndarray) -> float:
     tree = shapely.STRtree(shapely.box(*boxes_b.T))
     _, dist = tree.query_nearest(shapely.box(*boxes_a.T), return_distance=True, all_matches=False)
     return float(dist.min())
+
+
+def turn_range(pa: Poses, pb: Poses) -> tuple[float, float]:
+    """(least, greatest) angle (rad, unwrapped) b turns through seen from a over the poses given,
+    each widened by the largest turn between two of them (b's turn between two samples stays
+    within that of the samples either side by less than a step: the motion bound's assumption)."""
+    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
+    psi = np.unwrap(np.arctan2(ca * sb - sa * cb, ca * cb + sa * sb))
+    step = float(np.abs(np.diff(psi)).max(initial=0.0))
+    return float(psi.min()) - step, float(psi.max()) + step
+
+
+def arcs(vertices: np.ndarray, faces: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """(m, 2) the arc (from, to) of angles (rad) each triangle of the mesh ``vertices`` (n, 3),
+    ``faces`` (m, 3) spans about the vertical axis through ``axis`` (2,), grown by ``PAD_RAD``;
+    (-inf, inf) for one whose x-y outline holds the axis or spans half a turn."""
+    tri = np.asarray(vertices, dtype=float)[np.asarray(faces)]
+    p = tri[:, :, :2] - np.asarray(axis, dtype=float)
+    a = np.arctan2(p[:, :, 1], p[:, :, 0])
+    d = np.angle(np.exp(1j * (a - a[:, :1])))                 # each vertex from the first, within a half turn
+    lo, hi = a[:, 0] + d.min(axis=1), a[:, 0] + d.max(axis=1)
+    e = np.roll(p, -1, axis=1) - p
+    cross = p[:, :, 0] * e[:, :, 1] - p[:, :, 1] * e[:, :, 0]
+    holds = np.all(cross >= 0.0, axis=1) | np.all(cross <= 0.0, axis=1) | (hi - lo >= np.pi - 1e-6)
+    return np.column_stack([np.where(holds, -np.inf, lo - PAD_RAD), np.where(holds, np.inf, hi + PAD_RAD)])
+
+
+def sector_distance(boxes_a: np.ndarray, arcs_a: np.ndarray, boxes_b: np.ndarray, arcs_b: np.ndarray,
+                    turn: tuple[float, float], reach: float) -> float:
+    """A lower bound (mm) on the distance of two meshes' surfaces, b turning about the axis by an
+    angle within ``turn`` (rad, ``turn_range``): their (r, z) boxes (``rz_boxes``, (m, 4)) and arcs
+    (``arcs``, (m, 2)), b's widened by the turn; at most ``reach`` (only box pairs whose (r, z)
+    images come within ``reach`` are weighed: the arcs can only raise the others)."""
+    tree = shapely.STRtree(shapely.box(*boxes_b.T))
+    grown = boxes_a + np.array([-reach, -reach, reach, reach])
+    ia, ib = tree.query(shapely.box(*grown.T))                 # boxes within reach along r and z (a superset)
+    if len(ia) == 0:
+        return reach
+    A, B = boxes_a[ia], boxes_b[ib]
+    dr = np.maximum(0.0, np.maximum(A[:, 0] - B[:, 2], B[:, 0] - A[:, 2]))
+    dz = np.maximum(0.0, np.maximum(A[:, 1] - B[:, 3], B[:, 1] - A[:, 3]))
+    (a0, a1), (b0, b1) = arcs_a[ia].T, arcs_b[ib].T + np.array([[turn[0]], [turn[1]]])
+    full = ~np.isfinite(a0) | ~np.isfinite(b0)
+    with np.errstate(invalid="ignore"):
+        centres = np.abs(np.angle(np.exp(1j * ((a0 + a1) - (b0 + b1)) / 2.0)))
+        gap = centres - (a1 - a0) / 2.0 - (b1 - b0) / 2.0
+    gap = np.where(full, 0.0, np.clip(np.nan_to_num(gap, nan=0.0), 0.0, np.pi))
+    rr = np.maximum(A[:, 0], 0.0) * np.maximum(B[:, 0], 0.0)
+    return min(reach, float(np.sqrt((dr ** 2 + dz ** 2 + 2.0 * rr * (1.0 - np.cos(gap))).min())))
