@@ -32,7 +32,7 @@ class Kinematics:
     time_s: np.ndarray
     dt_dphase: float
     poses: tuple[dict[str, Poses], dict[str, Poses], dict[str, Poses]]
-    _kept: dict[tuple[str, str], tuple[np.ndarray, ...]] = field(default_factory=dict, init=False, repr=False,
+    _kept: dict[tuple[str, ...], tuple[np.ndarray, ...]] = field(default_factory=dict, init=False, repr=False,
                                                                 compare=False)
 
     def _stacked(self, part: str) -> tuple[np.ndarray, ...]:
@@ -41,8 +41,12 @@ class Kinematics:
         key = ("stack", part)
         if key not in self._kept:
             ps = [p[part] for p in self.poses]
-            self._kept[key] = (np.stack([p.cos_sin[0] for p in ps]), np.stack([p.cos_sin[1] for p in ps]),
-                               np.stack([p.translate[:, 0] for p in ps]), np.stack([p.translate[:, 1] for p in ps]))
+            shared = ("stack", *(str(id(p)) for p in ps))     # parts that ride together share their poses
+            if shared not in self._kept:
+                self._kept[shared] = (np.stack([p.cos_sin[0] for p in ps]), np.stack([p.cos_sin[1] for p in ps]),
+                                      np.stack([p.translate[:, 0] for p in ps]),
+                                      np.stack([p.translate[:, 1] for p in ps]))
+            self._kept[key] = self._kept[shared]
         return self._kept[key]
 
     @property
