@@ -284,22 +284,26 @@ def swept_boxes(parts: tuple[Part, ...] | list[Part], poses: dict[str, Poses]) -
     """Each part's box over the cycle (2, 3) mm: its own box's corners placed at every sampled
     pose, grown by the farthest any corner moves between two samples (the motion is in the xy
     plane: a corner between two samples lies within that of both)."""
-    out = {}
-    for q in parts:
-        lo, hi = q.vertices.min(axis=0), q.vertices.max(axis=0)
-        pose = poses[q.name]
-        c, s = pose.cos_sin
-        cx = np.array([lo[0], lo[0], hi[0], hi[0]])
-        cy = np.array([lo[1], hi[1], lo[1], hi[1]])
-        t = pose.translate
-        wx = c[:, None] * cx - s[:, None] * cy + t[:, 0:1]                  # (n, 4) corners, mm
-        wy = s[:, None] * cx + c[:, None] * cy + t[:, 1:2]
-        step = float(np.sqrt(np.diff(wx, axis=0) ** 2 + np.diff(wy, axis=0) ** 2).max()) if len(wx) > 1 else 0.0
-        z0 = float((lo[2] + t[:, 2]).min())
-        box = np.array([[wx.min() - step, wy.min() - step, z0],
-                        [wx.max() + step, wy.max() + step, z0 + (hi[2] - lo[2])]])
-        out[q.name] = box
-    return out
+    if not parts:
+        return {}
+    lo = np.array([q.vertices.min(axis=0) for q in parts])                 # (p, 3) each part's own box
+    hi = np.array([q.vertices.max(axis=0) for q in parts])
+    c = np.stack([poses[q.name].cos_sin[0] for q in parts])[:, :, None]     # (p, n, 1)
+    s = np.stack([poses[q.name].cos_sin[1] for q in parts])[:, :, None]
+    t = np.stack([poses[q.name].translate for q in parts])                  # (p, n, 3)
+    cx = np.stack([lo[:, 0], lo[:, 0], hi[:, 0], hi[:, 0]], axis=1)[:, None, :]   # (p, 1, 4) corners
+    cy = np.stack([lo[:, 1], hi[:, 1], lo[:, 1], hi[:, 1]], axis=1)[:, None, :]
+    wx = c * cx - s * cy + t[:, :, 0:1]                                     # (p, n, 4), mm
+    wy = s * cx + c * cy + t[:, :, 1:2]
+    if wx.shape[1] > 1:
+        step = np.sqrt(np.diff(wx, axis=1) ** 2 + np.diff(wy, axis=1) ** 2).max(axis=(1, 2))
+    else:
+        step = np.zeros(len(parts))
+    z0 = (lo[:, 2][:, None] + t[:, :, 2]).min(axis=1)
+    z1 = z0 + hi[:, 2] - lo[:, 2]
+    box = np.stack([np.column_stack([wx.min(axis=(1, 2)) - step, wy.min(axis=(1, 2)) - step, z0]),
+                    np.column_stack([wx.max(axis=(1, 2)) + step, wy.max(axis=(1, 2)) + step, z1])], axis=1)  # (p, 2, 3)
+    return {q.name: box[i] for i, q in enumerate(parts)}
 
 
 def near_pairs(pairs: list[PairSpec], boxes: dict[str, np.ndarray]) -> list[PairSpec]:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import shapely
 
-from geomgen.mechanisms.assembly import Assembly
+from geomgen.mechanisms.assembly import Assembly, pose_matrices
 
 Traces = dict[str, dict[str, np.ndarray]]
 
@@ -65,7 +65,8 @@ def pickup_traces(assembly: Assembly, params: Any) -> Traces:
     for part in assembly.parts:                 # at pick-up (phase 0): poses[...][0]
         if part.name.startswith(("tray", "baffle")) or part.name == "gripped_block":
             label = "gripped block at pick-up" if part.name == "gripped_block" else part.name
-            outlines[label] = placed_hull(part.vertices, poses[part.name].matrices()[0])
+            at = poses[part.name]
+            outlines[label] = placed_hull(part.vertices, pose_matrices(at.translate[:1], at.rotate_z[:1])[0])
     return {"paths": paths, "outlines": outlines}
 
 
