@@ -253,3 +253,30 @@ def test_pin_F_bears_in_the_rod_ends_slot_over_the_cycle(planter_out):
     row = next(c for c in checks if c["joint"] == "arm 1 push rod end F on lever CF")
     assert row["holds"] and row["part"] == "arm1/pin_F" and row["in"] == "arm1/push_rod"
     assert row["required_min_gap_mm"] > 0 and row["min_gap_mm"] >= row["required_min_gap_mm"]
+
+
+def test_a_set_of_screws_is_one_screws_mesh_at_each_place_or_their_union_where_heads_meet():
+    """Screws whose heads stay apart are one screw's mesh copied to each point: a closed mesh of
+    the union's volume and bounds; heads that overlap are united, so the set weighs less."""
+    import manifold3d as m3d
+    import trimesh
+
+    from geomgen.joints.hardware import screws
+    from geomgen.parts.solid import cylinder_z
+    s = tables.screw("M4")
+    apart = [(0.0, 0.0), (20.0, 0.0), (0.0, 15.0)]
+    part = screws("set", s, 12.0, apart, 5.0, tol=0.01, grip=8.0)
+    union = m3d.Manifold.batch_boolean(
+        [cylinder_z(r, a, b, 0.01 * 0.25).translate((x, y, 0.0)) for x, y in apart
+         for r, a, b in ((s.dk / 2, 5.0, 5.0 + s.k), (s.d / 2, -3.0, 5.0), (s.tap_drill / 2, -7.0, -3.0))],
+        m3d.OpType.Add)
+    mesh = trimesh.Trimesh(part.vertices, part.faces, process=False)
+    assert mesh.is_watertight and mesh.is_winding_consistent and part.count == 3
+    assert part.volume == pytest.approx(union.volume(), rel=1e-9)
+    assert mesh.volume == pytest.approx(part.volume, rel=1e-9)
+    lo, hi = np.array(union.bounding_box()[:3]), np.array(union.bounding_box()[3:])
+    assert np.allclose(part.vertices.min(axis=0), lo) and np.allclose(part.vertices.max(axis=0), hi)
+    close = screws("close", s, 12.0, [(0.0, 0.0), (s.dk * 0.8, 0.0)], 5.0, tol=0.01, grip=8.0)
+    one = screws("one", s, 12.0, [(0.0, 0.0)], 5.0, tol=0.01, grip=8.0)
+    assert one.volume < close.volume < 2.0 * one.volume
+    assert trimesh.Trimesh(close.vertices, close.faces, process=False).is_watertight
