@@ -128,24 +128,19 @@ def screws(name: str, s: Screw, length: float, points: list[tuple[float, float]]
     (mm, into a tapped hole) the envelope narrows to the tap drill: the thread is cut into the
     part, so the envelope and the tapped part only touch.
 
-    Screws whose heads stay apart are one screw's mesh copied to each point (the union of
-    disjoint solids is their meshes side by side); heads that overlap are united."""
+    Screws whose boxes stay apart are one screw's mesh copied to each point (``_side_by_side``);
+    heads that may meet are united."""
     grip = length if grip is None else min(grip, length)
     spans = _screw_spans(s, length, z_head, up, grip)
     prims = tuple(Rod(r, (x, y, t0), (x, y, t1)) for x, y in points for r, t0, t1 in spans)
     shape = Shape(prims)
-    xy = np.asarray(points, dtype=float).reshape(-1, 2)
-    gaps = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2) + np.eye(len(xy)) * 1e9
-    if len(xy) > 1 and gaps.min() <= s.dk + 1e-6:
+    one = _one_screw(spans, tol)
+    placed = [replace(one, vertices=one.vertices + (x, y, 0.0)) for x, y in points]
+    part = _side_by_side(name, placed, shape)
+    if part is None:
         solids = [cylinder_z(r, t0, t1, tol * FINE).translate((x, y, 0.0)) for x, y in points for r, t0, t1 in spans]
         part = part_from_manifold(name, m3d.Manifold.batch_boolean(solids, m3d.OpType.Add), profile=None,
                                   thickness=0.0, color=SCREW_COLOR, kind="screw", shape=shape)
-    else:
-        one = _one_screw(spans, tol)
-        verts = np.concatenate([one.vertices + (x, y, 0.0) for x, y in xy])
-        faces = np.concatenate([one.faces + k * len(one.vertices) for k in range(len(xy))]).astype(np.int32)
-        part = Part(name=name, vertices=verts, faces=faces, profile=None, thickness=0.0, color=SCREW_COLOR,
-                    kind="screw", volume=one.volume * len(xy), dxf=False, shape=shape)
     return replace(part, catalogue=f"ISO 4762 {s.thread}x{length:g}", count=len(points))
 
 
@@ -178,22 +173,32 @@ def spacers(name: str, od: float, id_: float, points: list[tuple[float, float]],
 @memo(maxsize=64)
 def merged(name: str, parts: list[Part]) -> Part:
     """Several solids of one kind as one part (disjoint pins), their shapes united: side by side
-    where their boxes are apart, else by a union."""
+    where their boxes are apart (``_side_by_side``), else by a union."""
     prims = tuple(pr for q in parts if q.shape is not None for pr in q.shape.add)
-    lo = np.array([q.vertices.min(axis=0) for q in parts])
-    hi = np.array([q.vertices.max(axis=0) for q in parts])
-    touch = np.all((lo[:, None, :] <= hi[None, :, :] + 1e-6) & (lo[None, :, :] <= hi[:, None, :] + 1e-6), axis=2)
-    if not np.any(touch & ~np.eye(len(parts), dtype=bool)):
-        starts = np.cumsum([0] + [len(q.vertices) for q in parts[:-1]])
-        return Part(name=name, vertices=np.concatenate([q.vertices for q in parts]),
-                    faces=np.concatenate([q.faces + k for q, k in zip(parts, starts)]).astype(np.int32),
-                    profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
-                    volume=float(sum(q.volume for q in parts)), dxf=False, shape=Shape(prims))
+    apart = _side_by_side(name, parts, Shape(prims))
+    if apart is not None:
+        return apart
     solid = m3d.Manifold.batch_boolean([m3d.Manifold(m3d.Mesh64(vert_properties=q.vertices.copy(),
                                                                 tri_verts=q.faces.astype("uint64")))
                                         for q in parts], m3d.OpType.Add)
     return part_from_manifold(name, solid, profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
                               shape=Shape(prims))
+
+
+def _side_by_side(name: str, parts: list[Part], shape: Shape) -> Part | None:
+    """``parts`` (closed meshes of one kind) as one part with ``shape``, their meshes laid side by
+    side, where no two of their boxes meet (the union of disjoint solids is their meshes
+    together); None where two may meet and only a union says what their solid is."""
+    lo = np.array([q.vertices.min(axis=0) for q in parts])
+    hi = np.array([q.vertices.max(axis=0) for q in parts])
+    touch = np.all((lo[:, None, :] <= hi[None, :, :] + 1e-6) & (lo[None, :, :] <= hi[:, None, :] + 1e-6), axis=2)
+    if np.any(touch & ~np.eye(len(parts), dtype=bool)):
+        return None
+    starts = np.cumsum([0] + [len(q.vertices) for q in parts[:-1]])
+    return Part(name=name, vertices=np.concatenate([q.vertices for q in parts]),
+                faces=np.concatenate([q.faces + k for q, k in zip(parts, starts)]).astype(np.int32),
+                profile=None, thickness=0.0, color=parts[0].color, kind=parts[0].kind,
+                volume=float(sum(q.volume for q in parts)), dxf=False, shape=shape)
 
 
 def spacer_block(name: str, od: float, id_: float, points: list[tuple[float, float]], z0: float, height: float, *,
