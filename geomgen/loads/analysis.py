@@ -130,7 +130,7 @@ def twist(kin: Kinematics, part: str, point: np.ndarray) -> tuple[np.ndarray, np
     if part == FRAME:
         return np.zeros((n, 2)), np.zeros(n)
     local = local_point(kin.poses[1][part], point * 1e3)
-    return kin.point(part, local)[1], kin.angle(part)[1]
+    return kin.velocity(part, local), kin.angle(part)[1]
 
 
 def link_power(kin: Kinematics, ln: Link, w: np.ndarray) -> np.ndarray:

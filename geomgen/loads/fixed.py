@@ -79,7 +79,7 @@ def fixed_peaks(res: LoadResult, joints, kinds: dict[str, str]) -> dict[str, tup
         held = a if a in side else b
         f, m = _wrench_on(res, side)
         at = (j.seats[0].part, j.seats[0].centre) if j.seats else (held, (0.0, 0.0))
-        origin = res.kin.point(*at)[0]
+        origin = res.kin.position(*at)
         m_at = m - cross(origin, f)
         mag = np.linalg.norm(f, axis=1)
         k = int(np.argmax(mag))

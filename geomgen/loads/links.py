@@ -73,7 +73,7 @@ def _forces(*dirs: np.ndarray) -> np.ndarray:
 def pin(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float, float]],
         friction: Friction | None = None) -> Link:
     """A pin or a bearing at the point ``at`` = (part, its local (x, y) mm)."""
-    p = kin.point(*at)[0]
+    p = kin.position(*at)
     n = len(p)
     ex, ey = np.tile([1.0, 0.0], (n, 1)), np.tile([0.0, 1.0], (n, 1))
     return Link(name, "pin", a, b, p, _forces(ex, ey), friction)
@@ -102,7 +102,7 @@ def slot(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float,
          friction: Friction | None = None, kind: str = "slot") -> Link:
     """A pin of ``b`` (at ``at``) in a slot or on a profile of ``a``: a force normal to its path
     in ``a`` (a cam's contact normal passes through its roller's centre)."""
-    p = kin.point(*at)[0]
+    p = kin.position(*at)
     d = slide_direction(kin, a if at[0] != a else b, at)
     return Link(name, kind, a, b, p, _forces(_normal(d)), friction)
 
@@ -111,7 +111,7 @@ def guide(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float
           friction: Friction | None = None) -> Link:
     """A slider of ``b`` in a straight guide of ``a``: a normal force and a moment at ``at``
     (a point of ``a`` or of ``b``; its path in the other part gives the slide's direction)."""
-    p = kin.point(*at)[0]
+    p = kin.position(*at)
     nrm = _normal(slide_direction(kin, a if at[0] != a else b, at))
     basis = np.concatenate([_forces(nrm), np.tile([0.0, 0.0, 1.0], (len(p), 1, 1))], axis=1)
     return Link(name, "guide", a, b, p, basis, friction)
@@ -120,7 +120,7 @@ def guide(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float
 def mesh(kin: Kinematics, name: str, a: str, b: str, r_a_mm: float, r_b_mm: float, alpha_w: float) -> Link:
     """Two external spur gears (parts ``a`` and ``b``, their frames at their axes) meshing at
     their pitch point: the tangential force there; pitch radii in mm, working pressure angle rad."""
-    ca, cb = kin.point(a, (0.0, 0.0))[0], kin.point(b, (0.0, 0.0))[0]
+    ca, cb = kin.position(a, (0.0, 0.0)), kin.position(b, (0.0, 0.0))
     u = _unit(cb - ca)
     p = ca + u * (np.linalg.norm(cb - ca, axis=1, keepdims=True) * r_a_mm / (r_a_mm + r_b_mm))
     return Link(name, "mesh", a, b, p, _forces(_normal(u)), radial=u, tan_alpha=float(np.tan(alpha_w)))
@@ -128,14 +128,14 @@ def mesh(kin: Kinematics, name: str, a: str, b: str, r_a_mm: float, r_b_mm: floa
 
 def torque(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float, float]]) -> Link:
     """A rotary drive: a torque on ``b`` about the point ``at``."""
-    p = kin.point(*at)[0]
+    p = kin.position(*at)
     return Link(name, "torque", a, b, p, np.tile(np.eye(3)[2], (len(p), 1, 1)))
 
 
 def actuator(kin: Kinematics, name: str, a: str, b: str, at: tuple[str, tuple[float, float]]) -> Link:
     """A linear actuator (a cylinder's barrel ``a`` and rod ``b``): it holds the rod in the
     barrel and drives it, so it carries any wrench; its axial force is the drive's."""
-    p = kin.point(*at)[0]
+    p = kin.position(*at)
     return Link(name, "actuator", a, b, p, np.tile(np.eye(3), (len(p), 1, 1)))
 
 

@@ -35,7 +35,7 @@ class Kinematics:
     _kept: dict[tuple[str, ...], tuple[np.ndarray, ...]] = field(default_factory=dict, init=False, repr=False,
                                                                 compare=False)
 
-    def _stacked(self, part: str) -> tuple[np.ndarray, ...]:
+    def stacked(self, part: str) -> tuple[np.ndarray, ...]:
         """(cos, sin, x, y), each (3, n): the part's turn and shift a step before, at and after
         the frames, stacked once."""
         key = ("stack", part)
@@ -61,12 +61,27 @@ class Kinematics:
     def point(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> tuple[np.ndarray, ...]:
         """(position, velocity, acceleration), each (n, 2) in m, m/s, m/s^2, of a point fixed in
         ``part`` at ``local_mm`` (its frame, mm; (2,) or (n, 2) for a point that moves in it)."""
-        c, s, tx, ty = self._stacked(part)
+        c, s, tx, ty = self.stacked(part)
         xy = np.asarray(local_mm, dtype=float)
         x, y = (xy[0], xy[1]) if xy.ndim == 1 else (xy[:, 0], xy[:, 1])
         xs = np.stack([c * x - s * y + tx, s * x + c * y + ty], axis=-1) * 1e-3     # (3, n, 2) m
         h = self.h
         return xs[1], (xs[2] - xs[0]) / (2 * h), (xs[2] - 2 * xs[1] + xs[0]) / h ** 2
+
+    def position(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> np.ndarray:
+        """(n, 2) m: ``point``'s position alone, of the point of ``part`` at ``local_mm``."""
+        return self._row(part, local_mm, 1)
+
+    def velocity(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> np.ndarray:
+        """(n, 2) m/s: ``point``'s velocity alone, of the point of ``part`` at ``local_mm``."""
+        return (self._row(part, local_mm, 2) - self._row(part, local_mm, 0)) / (2 * self.h)
+
+    def _row(self, part: str, local_mm: tuple[float, float] | np.ndarray, k: int) -> np.ndarray:
+        """(n, 2) m: the point a step before (``k`` 0), at (1) or after (2) the frames."""
+        c, s, tx, ty = (v[k] for v in self.stacked(part))
+        xy = np.asarray(local_mm, dtype=float)
+        x, y = (xy[0], xy[1]) if xy.ndim == 1 else (xy[:, 0], xy[:, 1])
+        return np.stack([c * x - s * y + tx, s * x + c * y + ty], axis=-1) * 1e-3
 
     def angle(self, part: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(angle rad, angular velocity rad/s, angular acceleration rad/s^2) about z, each (n,);

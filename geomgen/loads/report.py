@@ -16,8 +16,8 @@ def _trapz(y: np.ndarray, t: np.ndarray) -> float:
 
 def _axis(res: LoadResult, ln: Link) -> np.ndarray:
     """(n, 2) unit axis of a linear actuator: from its barrel's origin to its rod's (its push)."""
-    a = res.kin.point(ln.a, (0.0, 0.0))[0]
-    b = res.kin.point(ln.b, (0.0, 0.0))[0]
+    a = res.kin.position(ln.a, (0.0, 0.0))
+    b = res.kin.position(ln.b, (0.0, 0.0))
     d = b - a
     n = np.linalg.norm(d, axis=1, keepdims=True)
     if float(n.min()) > 1e-6:

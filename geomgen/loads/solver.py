@@ -68,11 +68,27 @@ def required(kin: Kinematics, props: dict[str, MassProps]) -> dict[str, tuple[np
     """part -> (force (n, 2) N, moment about the origin (n,) N m) its motion requires:
     m (a_c - g) and Izz alpha + c x m (a_c - g)."""
     out = {}
-    for name, mp in props.items():
-        c, _, acc = kin.point(name, mp.centre_mm[:2])
-        alpha = kin.angle(name)[2]
-        f = mp.mass_kg * (acc - GRAVITY)
-        out[name] = (f, mp.izz_kg_m2 * alpha + cross(c, f))
+    for names, c, acc in _centres(kin, props):
+        for k, name in enumerate(names):
+            mp = props[name]
+            f = mp.mass_kg * (acc[:, k] - GRAVITY)
+            out[name] = (f, mp.izz_kg_m2 * kin.angle(name)[2] + cross(c[:, k], f))
+    return {name: out[name] for name in props}
+
+
+def _centres(kin: Kinematics, props: dict[str, MassProps]) -> list[tuple[list[str], np.ndarray, np.ndarray]]:
+    """The parts' centres grouped by the pose they ride on: (names, positions (n, k, 2) m,
+    accelerations (n, k, 2) m/s^2), as ``kin.point`` gives them one by one."""
+    groups: dict[int, list[str]] = {}
+    for name in props:
+        groups.setdefault(id(kin.stacked(name)), []).append(name)
+    out = []
+    for names in groups.values():
+        cos, sin, tx, ty = (v[:, :, None] for v in kin.stacked(names[0]))       # (3, n, 1)
+        x = np.array([props[p].centre_mm[0] for p in names], dtype=float)
+        y = np.array([props[p].centre_mm[1] for p in names], dtype=float)
+        xs = np.stack([cos * x - sin * y + tx, sin * x + cos * y + ty], axis=-1) * 1e-3     # (3, n, k, 2)
+        out.append((names, xs[1], (xs[2] - 2 * xs[1] + xs[0]) / kin.h ** 2))
     return out
 
 

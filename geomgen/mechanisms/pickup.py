@@ -271,6 +271,19 @@ def _tray_parts(p: PickupParams, lay: Layout) -> tuple[list[Part], list[str]]:
     return [_block("gripped_block", p, lay.y_tip, zc), *fixed_parts], [q.name for q in fixed_parts]
 
 
+def _pose(p: PickupParams, lay: Layout, st: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The four-bar's pose at the stages' arm angles ``st`` (``stage_values``)."""
+    pose = solve_pose(lay.fb, st["psi"], lay.branch)
+    if pose is None:
+        raise ValueError("four-bar out of reach within the cycle")
+    return pose
+
+
+def crank_angle(p: PickupParams, lay: Layout, phase_deg: np.ndarray) -> np.ndarray:
+    """(n,) rad: the crank's angle at the phases (n,) deg, as ``pickup_motion`` turns it."""
+    return _pose(p, lay, stage_values(p, np.asarray(phase_deg, dtype=float)))["phi"]
+
+
 def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], kit: Kit | None, phase_deg: np.ndarray
                   ) -> dict[str, Poses]:
     """Every part's poses at the phases (n,) deg: the four-bar, cylinder I following the crank,
@@ -280,9 +293,7 @@ def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], kit
     ph = np.asarray(phase_deg, dtype=float)
     n = len(ph)
     st = stage_values(p, ph)
-    pose = solve_pose(fb, st["psi"], lay.branch)
-    if pose is None:
-        raise ValueError("four-bar out of reach within the cycle")
+    pose = _pose(p, lay, st)
     zero = np.zeros(n)
     u = fb.arm_dir(st["psi"])
     psi_deg = np.degrees(st["psi"])
@@ -355,7 +366,7 @@ def build(p: PickupParams) -> Assembly:
     metrics, refs = pickup_metrics(p, lay.fb, lay.branch, lay.working)
     metrics["clamp"], failures = clamp_metrics(p, lay.fb, lay.branch)
     metrics["goals"] = {"clamp_holds_the_block": clamp_goal(metrics["clamp"])}
-    metrics["cylinder_I"] = drive_metrics(kit, motion(np.arange(0.0, 360.0, 0.25))["crank"].rotate_z * DEG,
+    metrics["cylinder_I"] = drive_metrics(kit, np.degrees(crank_angle(p, lay, np.arange(0.0, 360.0, 0.25))) * DEG,
                                           metrics["crank_swing_deg"], p.effector.supply_pressure)
     derived = {"branch": lay.branch, "frame_tilt_deg": -p.linkage.theta2,
                "stages_deg": {nme: [a, b] for nme, a, b in segs},

@@ -37,14 +37,20 @@ def _block_centre(p: PickupParams, fb: FourBar, branch: int, ph: np.ndarray) -> 
     return (pose["E"] + fb.arm_dir(st["psi"]) * along[:, None]) / 1000.0, st["psi"]
 
 
-def _stage(p: PickupParams, fb: FourBar, branch: int, a: float, b: float) -> dict[str, np.ndarray]:
-    """The block's position, velocity and acceleration (SI) inside one stage [a, b] deg, differenced
-    within the stage only, so that a step in speed at its ends is not smeared into it."""
-    ph = np.linspace(a, b, SAMPLES)
-    N, psi = _block_centre(p, fb, branch, ph)
-    dt = p.cycle.T * (ph[1] - ph[0]) / 360.0
-    v = np.gradient(N, dt, axis=0, edge_order=2)
-    return {"psi": psi, "v": v, "a": np.gradient(v, dt, axis=0, edge_order=2)}
+def _stages(p: PickupParams, fb: FourBar, branch: int, spans: list[tuple[float, float]]
+            ) -> list[dict[str, np.ndarray]]:
+    """The block's arm angle, velocity and acceleration (SI) inside each stage [a, b] deg of
+    ``spans``, differenced within the stage only, so that a step in speed at its ends is not
+    smeared into it."""
+    phs = [np.linspace(a, b, SAMPLES) for a, b in spans]
+    N, psi = _block_centre(p, fb, branch, np.concatenate(phs))
+    out = []
+    for k, ph in enumerate(phs):
+        dt = p.cycle.T * (ph[1] - ph[0]) / 360.0
+        v = np.gradient(N[k * SAMPLES:(k + 1) * SAMPLES], dt, axis=0, edge_order=2)
+        out.append({"psi": psi[k * SAMPLES:(k + 1) * SAMPLES], "v": v,
+                    "a": np.gradient(v, dt, axis=0, edge_order=2)})
+    return out
 
 
 def _arm_frame(vec: np.ndarray, psi: np.ndarray) -> np.ndarray:
@@ -59,8 +65,7 @@ def law_figures(p: PickupParams, fb: FourBar, branch: int) -> dict[str, Any]:
     3.3 takes them, in the arm's frame), and the least clamp force over the whole time it is held
     (the return, then cylinder II's lowering), with the phase where it is needed."""
     seg = {n: (a, b) for n, a, b in segments(p)}
-    ret = _stage(p, fb, branch, *seg["return"])
-    low = _stage(p, fb, branch, seg["return"][1], seg["open"][0])
+    ret, low = _stages(p, fb, branch, [seg["return"], (seg["return"][1], seg["open"][0])])
     local = np.abs(_arm_frame(ret["a"], ret["psi"]))
     acc = np.vstack([ret["a"], low["a"]])
     ph = np.concatenate([np.linspace(*seg["return"], SAMPLES),

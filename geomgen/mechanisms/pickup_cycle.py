@@ -18,7 +18,6 @@ from functools import lru_cache
 
 import numpy as np
 
-from geomgen.kinematics.cam import law
 from geomgen.kinematics.fourbar import FourBar, arm_angle_at_crank, solve_pose, working_range
 from geomgen.params.errors import GeometryError
 from geomgen.params.pickup import PickupParams
@@ -72,8 +71,11 @@ def segments(p: PickupParams) -> list[tuple[str, float, float]]:
 
 
 def _progress(phase: np.ndarray, start: float, end: float) -> np.ndarray:
-    """Cycloidal 0..1 progress of a stage at each phase (0 before, 1 after)."""
-    return law("cycloidal", (phase - start) / (end - start))[0]
+    """Cycloidal 0..1 progress of a stage at each phase (0 before, 1 after): the lift of
+    ``law("cycloidal", u)`` alone."""
+    u = np.clip((phase - start) / (end - start), 0.0, 1.0)
+    tp = 2.0 * np.pi
+    return u - np.sin(tp * u) / tp
 
 
 def _linear(phase: np.ndarray, start: float, end: float) -> np.ndarray:

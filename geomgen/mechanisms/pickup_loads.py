@@ -56,8 +56,8 @@ def _elements(assembly: Assembly, p: PickupParams, kin: Kinematics) -> tuple:
     stroke, and the printed pads under the clamp force."""
     from geomgen.mechanisms.pickup_drive import pick_cylinder
     c, _ = pick_cylinder(p)
-    P = kin.point("cylinder_I", (0.0, 0.0))[0]
-    L = kin.point("cylinder_I_rod", (0.0, 0.0))[0]
+    P = kin.position("cylinder_I", (0.0, 0.0))
+    L = kin.position("cylinder_I_rod", (0.0, 0.0))
     span = float(np.linalg.norm(L - P, axis=1).max()) * 1e3
     out: list = [CylinderDuty(DRIVE, "cylinder_I", c.bore, c.MM, p.effector.supply_pressure),
                  Strut("cylinder_I_rod", (DRIVE,), span, c.MM, 0.0, "stainless steel", "pinned-pinned",

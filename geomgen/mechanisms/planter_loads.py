@@ -120,7 +120,7 @@ def soil_loads(assembly: Assembly, p: PlanterParams, kin: Kinematics) -> tuple[l
         area = np.interp(surface - low, heights, areas, left=0.0) * 1e-6              # m^2
         for side, tip in tips.items():
             part = f"arm{k}/{side}_duckbill"
-            v = kin.point(part, local_point(kin.poses[1][part], tip)[0])[1]
+            v = kin.velocity(part, local_point(kin.poses[1][part], tip)[0])
             down = (v[:, 1] < 0) & (surface - low > 0)
             up = np.column_stack([np.zeros(len(v)), 0.5 * p.loads.soil_resistance * 1e6 * area * down])
             loads.append(Load(f"soil on arm {k}'s beak", part, up, tip * 1e-3, external=True))

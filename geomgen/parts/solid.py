@@ -65,9 +65,7 @@ def cross_section(profile: PlateProfile, tol: float) -> m3d.CrossSection:
     for c in profile.circles:
         n = max(8, arc_segments(c.r, 2 * math.pi, tol))
         cuts.append(m3d.CrossSection.circle(c.r, n).translate((c.cx, c.cy)))
-    for cut in cuts:
-        cs = cs - cut
-    return cs
+    return m3d.CrossSection.batch_boolean([cs, *cuts], m3d.OpType.Subtract) if cuts else cs
 
 
 def _ccw(xy: np.ndarray) -> np.ndarray:
