@@ -8,7 +8,7 @@ unchanged inputs (the same bytes, whichever builder made it) is not weighed agai
 from __future__ import annotations
 
 import numpy as np
-import trimesh
+from trimesh import triangles
 
 from geomgen.memo import by_identity, memo
 
@@ -24,8 +24,9 @@ def mesh_props(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[fl
 
 @memo(maxsize=512)
 def _weighed(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[float, float, float], float]:
-    mesh = trimesh.Trimesh(vertices, faces, process=False)
-    volume = float(mesh.volume)
-    centre = np.asarray(mesh.center_mass, dtype=float) if volume > 0 else np.zeros(3)
-    izz = float(mesh.moment_inertia[2, 2]) if volume > 0 else 0.0
+    tri = np.asarray(vertices, dtype=np.float64)[faces]          # what trimesh.Trimesh weighs, without one
+    mp = triangles.mass_properties(tri, crosses=triangles.cross(tri))
+    volume = float(mp.volume)
+    centre = np.asarray(mp.center_mass, dtype=float) if volume > 0 else np.zeros(3)
+    izz = float(mp.inertia[2, 2]) if volume > 0 else 0.0
     return volume, (float(centre[0]), float(centre[1]), float(centre[2])), izz

@@ -18,6 +18,13 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 
+GC_THRESHOLDS = (50_000, 20, 100)
+"""The workers' garbage-collector thresholds (``gc.set_threshold``): a young collection every
+50 000 allocations rather than Python's 700.  An evaluation frees nearly all it makes by
+reference counting, so the collector's passes were a tenth of a pick-up evaluation and found
+little; what cycles remain are collected at the larger threshold."""
+
+
 class GaveUp(Exception):
     """An evaluation ran past its time limit, or its worker was lost."""
 
@@ -38,6 +45,7 @@ def _warm(path: str | None = None) -> None:
             pass
     gc.collect()
     gc.freeze()
+    gc.set_threshold(*GC_THRESHOLDS)
     atexit.register(gc.unfreeze)
 
 
