@@ -15,6 +15,7 @@ import numpy as np
 import shapely
 
 from geomgen.mechanisms.assembly import Assembly, pose_matrices
+from geomgen.memo import by_identity
 
 Traces = dict[str, dict[str, np.ndarray]]
 
@@ -49,9 +50,15 @@ def planter_traces(assembly: Assembly, params: Any) -> Traces:
 
 def placed_hull(vertices: np.ndarray, m: np.ndarray) -> np.ndarray:
     """The outline (k, 2) seen along z of a part's ``vertices`` (n, 3) placed by the 4 x 4 matrix
-    ``m``: the convex hull of their (x, y), closed."""
-    xy = (vertices @ m[:3, :3].T + m[:3, 3])[:, :2]
-    hull = shapely.MultiPoint(xy).convex_hull
+    ``m`` (a turn about z and a shift): the convex hull of their (x, y), closed.  The hull is
+    taken in the part's frame, once per mesh, and placed: a rigid motion keeps it the hull."""
+    local = _local_hull(vertices)
+    return local @ m[:2, :2].T + m[:2, 3]
+
+
+@by_identity(maxsize=64)
+def _local_hull(vertices: np.ndarray) -> np.ndarray:
+    hull = shapely.convex_hull(shapely.multipoints(vertices[:, :2]))
     return np.asarray(hull.exterior.coords) if hull.geom_type == "Polygon" else np.asarray(hull.coords)
 
 
