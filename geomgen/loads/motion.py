@@ -85,17 +85,20 @@ class Kinematics:
 
     def angle(self, part: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(angle rad, angular velocity rad/s, angular acceleration rad/s^2) about z, each (n,);
-        read-only, computed once per part."""
+        read-only, computed once per pose that parts share."""
         key = ("angle", part)
         if key not in self._kept:
-            a = [np.radians(p[part].rotate_z) for p in self.poses]
-            h = self.h
-            d1 = np.angle(np.exp(1j * (a[2] - a[0])))             # unwrapped across +-180 deg
-            d2 = np.angle(np.exp(1j * (a[2] - a[1]))) - np.angle(np.exp(1j * (a[1] - a[0])))
-            out = (a[1], d1 / (2 * h), d2 / h ** 2)
-            for v in out:
-                v.flags.writeable = False
-            self._kept[key] = out
+            shared = ("angle", *(str(id(p[part])) for p in self.poses))     # parts that ride together
+            if shared not in self._kept:
+                a = [np.radians(p[part].rotate_z) for p in self.poses]
+                h = self.h
+                d1 = np.angle(np.exp(1j * (a[2] - a[0])))             # unwrapped across +-180 deg
+                d2 = np.angle(np.exp(1j * (a[2] - a[1]))) - np.angle(np.exp(1j * (a[1] - a[0])))
+                out = (a[1], d1 / (2 * h), d2 / h ** 2)
+                for v in out:
+                    v.flags.writeable = False
+                self._kept[shared] = out
+            self._kept[key] = self._kept[shared]
         a1, w, alpha = self._kept[key]
         return a1, w, alpha
 
