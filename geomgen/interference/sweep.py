@@ -38,12 +38,12 @@ from typing import Callable
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from geomgen.interference import narrow, planar, planar_walk, symmetry
+from geomgen.interference import narrow, planar, planar_walk, separation, symmetry
 from geomgen.interference.advancement import PairState, refine, walk
 from geomgen.interference.grid import Grid, make_bodies, make_grid
 from geomgen.interference.narrow import Body
 from geomgen.interference.result import PairResult
-from geomgen.interference.tolerance import certified_floor, refine_tolerance
+from geomgen.interference.tolerance import certified_floor, certified_goal, refine_tolerance
 from geomgen.mechanisms.assembly import Assembly, PairSpec
 
 Progress = Callable[[str], None]
@@ -213,6 +213,9 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
     turned = _turned(pair, pc, grid, w0, w1)
     if turned is not None:
         return turned
+    apart = _separated(pair, pc, grid, w0, w1)
+    if apart is not None:
+        return apart
     # where the images bound the pair (a floor above 0) but not at the phase their boxes are
     # nearest (a planet passing a frame screw: 13.0 mm bound and minimum, 24.6 mm there), what
     # is left is to find the minimum: the general walk does, and its tightening stops at the
@@ -236,6 +239,54 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
             certified = min(max(certified, walked[0].certified), pc.exact[best])
     return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                       certified_min_mm=certified, queries=pc.q, phases_evaluated=pc.evaluated())
+
+
+SEPARATED_MM = 5.0
+"""Pairs whose slab boxes stay at least this far apart at every sampling phase are first
+certified by the directions across the gap between them (``separation``)."""
+SEPARATION_QUERIES = 4
+"""Distance queries that certification may spend, each adding the direction at its phase."""
+
+
+def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> PairResult | None:
+    """The verdict on two parts that stay far apart, certified by their separation along the
+    directions across the gap where they are nearest (``separation``), or None: parts that
+    come near, or whose near features are not convex (the hulls' distance falls short)."""
+    if pair.kind in ("mesh", "joint"):
+        return None
+    c0, c1 = -(-w0 // grid.k), min(w1 // grid.k, len(grid.phases) - 1)
+    if c1 < c0:
+        return None
+    nearest = (c0 + int(np.argmin(pc.coarse_bound[c0:c1 + 1]))) * grid.k
+    if pc.bound(nearest) < SEPARATED_MM or _boxed(grid, pair, nearest // grid.k):
+        return None
+    bound = separation.NodeBound(separation.hull_points(pc.a.part.vertices),
+                                 separation.hull_points(pc.b.part.vertices), grid.poses[pair.a], grid.poses[pair.b],
+                                 tuple(grid.frames[1:]))
+    moved = np.concatenate([[0.0], np.cumsum(grid.motion_bound(pair.a, pair.b))])
+    at: int | None = nearest
+    for _ in range(SEPARATION_QUERIES):
+        if at is None or any(at == i for i, _ in bound.anchors):
+            return None                     # a direction from there already, and still short
+        bound.add(at, separation.direction(bound.pa, bound.pb, *pc.mats(at)))
+        apart = float(bound(np.array([at]))[0])
+        # the hulls meet there (a planet in its ring), or lie nearer than the parts: not convex there
+        if apart <= 0.0 or apart < certified_goal(pc.distance(at)):
+            return None
+        best = min(pc.exact, key=lambda i: (pc.exact[i], i))
+        low, at = separation.certify(bound, w0, w1, moved, certified_goal(pc.exact[best]))
+        if at is None:
+            return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
+                              certified_min_mm=min(low, pc.exact[best]), queries=pc.q,
+                              phases_evaluated=pc.evaluated())
+    return None
+
+
+def _boxed(grid: Grid, pair: PairSpec, c: int) -> bool:
+    """Whether one part's box holds the other's at coarse phase c (a planet in its ring, a
+    shaft through a carrier): their hulls meet, and no direction separates them."""
+    (la, ha), (lb, hb) = ((grid.boxes[n][0][c].min(axis=0), grid.boxes[n][1][c].max(axis=0)) for n in (pair.a, pair.b))
+    return bool(np.all(la <= lb) and np.all(hb <= ha) or np.all(lb <= la) and np.all(ha <= hb))
 
 
 TURN_NODES = 40

@@ -28,5 +28,6 @@ def _weighed(vertices: np.ndarray, faces: np.ndarray) -> tuple[float, tuple[floa
     mp = triangles.mass_properties(tri, crosses=triangles.cross(tri))
     volume = float(mp.volume)
     centre = np.asarray(mp.center_mass, dtype=float) if volume > 0 else np.zeros(3)
-    izz = float(mp.inertia[2, 2]) if volume > 0 else 0.0
+    inertia = mp.inertia
+    izz = float(inertia[2, 2]) if volume > 0 and inertia is not None else 0.0
     return volume, (float(centre[0]), float(centre[1]), float(centre[2])), izz
