@@ -1,6 +1,6 @@
 """The certified interference sweep: every checked pair over the whole cycle.
 
-Three ways, cheapest first, all on a fine phase grid (``FINE_DEG``):
+Four ways, cheapest first, all on a fine phase grid (``FINE_DEG``):
 
 * **Shared verdicts** (``symmetry``).  A pair in the same relative motion as an earlier
   one up to a phase shift (the four needle manifolds; arm 2 of the planter half a turn
@@ -13,6 +13,9 @@ Three ways, cheapest first, all on a fine phase grid (``FINE_DEG``):
   constant while the parts slide past each other (a needle tip over the hopper floor, a
   gear in its ring), and halved until every bound lies within ``tolerance.certified_goal``
   of the smallest distance measured.
+* **Far pairs** (``_separated``, ``separation``).  Parts whose boxes stay 5 mm apart are
+  bounded at every phase by their separation along the directions across the gap between
+  their hulls, found where they are nearest; a few distance queries settle them.
 * **The general walk** (``advancement``), for collisions, parts moving in z and whatever
   the 2D walk cannot settle: conservative advancement with the motion bound, then the
   search for the smallest clearance and the tightening of the certificate (the 2D walk
@@ -205,7 +208,7 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
     if not pc.moving_z and pc.overlap_z is None:
         # every slab of one part is apart in z from every slab of the other, and stays so:
         # where they are nearest in x-y the distance is the z gap
-        nearest = min(range(w0, w1 + 1, k), key=lambda i: (pc.bound(i), i))
+        nearest = _nearest(pc, grid, w0, w1)
         d = pc.distance(nearest)
         if d - pc.z_floor <= refine_tolerance(d):
             return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
@@ -254,11 +257,8 @@ def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) ->
     come near, or whose near features are not convex (the hulls' distance falls short)."""
     if pair.kind in ("mesh", "joint"):
         return None
-    c0, c1 = -(-w0 // grid.k), min(w1 // grid.k, len(grid.phases) - 1)
-    if c1 < c0:
-        return None
-    nearest = (c0 + int(np.argmin(pc.coarse_bound[c0:c1 + 1]))) * grid.k
-    if pc.bound(nearest) < SEPARATED_MM or _boxed(grid, pair, nearest // grid.k):
+    nearest = _nearest(pc, grid, w0, w1)
+    if pc.bound(nearest) < SEPARATED_MM or _boxed(grid, pair, min(nearest // grid.k, len(grid.phases) - 1)):
         return None
     bound = separation.NodeBound(separation.hull_points(pc.a.part.vertices),
                                  separation.hull_points(pc.b.part.vertices), grid.poses[pair.a], grid.poses[pair.b],
@@ -282,6 +282,17 @@ def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) ->
     return None
 
 
+def _nearest(pc: "PairState", grid: Grid, w0: int, w1: int) -> int:
+    """The node of w0, w0 + k, ... w1 where the pair's box bound is least (the first of equals)."""
+    k, n = grid.k, len(grid.phases)
+    if w0 % k:
+        return min(range(w0, w1 + 1, k), key=lambda i: (pc.bound(i), i))
+    last = min(w1 // k, n - 1)
+    head = [(w0 // k + int(np.argmin(pc.coarse_bound[w0 // k:last + 1]))) * k] if w0 // k <= last else []
+    tail = range(max(w0, (last + 1) * k), w1 + 1, k)     # the node that closes the cycle
+    return min([*head, *tail], key=lambda i: (pc.bound(i), i))
+
+
 def _boxed(grid: Grid, pair: PairSpec, c: int) -> bool:
     """Whether one part's box holds the other's at coarse phase c (a planet in its ring, a
     shaft through a carrier): their hulls meet, and no direction separates them."""
@@ -302,7 +313,7 @@ def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> Pa
     off, against the tolerance."""
     if pc.moving_z or pair.kind == "mesh":
         return None
-    nearest = min(range(w0, w1 + 1, grid.k), key=lambda i: (pc.bound(i), i))
+    nearest = _nearest(pc, grid, w0, w1)
     near = pc.bound(nearest)
     moved = float(grid.motion_bound(pair.a, pair.b)[w0:w1].sum())
     if near <= 0.0 or moved < TURN_NODES * refine_tolerance(near):
