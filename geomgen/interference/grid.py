@@ -67,6 +67,7 @@ class Grid:
     _prisms: dict[tuple[int, int, float], object] = field(default_factory=dict)
     _models: dict[tuple[int, int, float, float, bool], planar_walk.Model | None] = field(default_factory=dict)
     _still: dict[str, bool] = field(default_factory=dict)
+    _turns: dict[str, bytes | None] = field(default_factory=dict)
     _rz: dict[tuple, np.ndarray] = field(default_factory=dict)
     _last_bound: tuple[tuple[str, str], np.ndarray] | None = None
 
@@ -202,6 +203,20 @@ class Grid:
             p = self.poses[name]
             self._still[name] = bool(np.ptp(p.translate, axis=0).max() <= 0.0 and np.ptp(p.rotate_z) <= 0.0)
         return self._still[name]
+
+    def turning(self, names: tuple[str, ...]) -> list[Poses]:
+        """The distinct turns among the parts ``names`` and the frames that turn in place, as
+        poses (each kept once, by its turn from its first phase; computed once per part)."""
+        out, seen = [], set()
+        for key, p in [*((n, self.poses[n]) for n in names), *((f"frame {i}", f) for i, f in enumerate(self.frames))]:
+            if key not in self._turns:
+                self._turns[key] = (np.round(p.rotate_z - p.rotate_z[0], 9).tobytes()
+                                    if np.ptp(p.rotate_z) > 0.0 else None)
+            turn = self._turns[key]
+            if turn is not None and turn not in seen:
+                seen.add(turn)
+                out.append(p)
+        return out
 
     def matrix(self, name: str, i: int) -> np.ndarray:
         """4x4 transform of part ``name`` at fine node i."""

@@ -11,7 +11,7 @@ turns each part about z and moves it, so the support along one n at any set of p
 small matrix product.
 
 Between two phases with bounds v_i and v_j the distance is at least (v_i + v_j - D) / 2,
-D the motion bound over the interval (as ``advancement.interval_bound``).  ``certify`` halves
+D the motion bound over the interval (as ``advancement.interval_bound``).  ``certify`` splits
 the intervals whose bound falls short of the goal, down to the fine step, and returns the
 least bound over the range, or the node where no halving helps: there the sweep measures the
 distance and adds the direction across the gap at that phase.
@@ -33,7 +33,9 @@ most about 3e-7 of the distance)."""
 CONE_SPOKES = 8
 """Directions tried round the current one at each step of ``direction``."""
 START_INTERVALS = 16
-"""Intervals ``certify`` first splits the range into (each halved while its bound falls short)."""
+"""Intervals ``certify`` first splits the range into (each split again while its bound falls short)."""
+SPLIT = 8
+"""Parts an interval whose bound falls short is split into (fewer rounds, of more phases each)."""
 MAX_NODES = 4096
 """Phases ``certify`` may bound along one set of directions before it gives up."""
 
@@ -157,7 +159,9 @@ def certify(bound: Callable[[np.ndarray], np.ndarray], w0: int, w1: int, moved: 
         if stuck.any() or len(nodes) + int(weak.sum()) > MAX_NODES:
             at = int(np.argmin(np.where(stuck, low, np.inf))) if stuck.any() else int(np.argmin(low))
             return float(low.min()), int(nodes[at] if vi[at] <= vj[at] else nodes[at + 1])
-        mid = (nodes[:-1][weak] + nodes[1:][weak]) // 2
+        lo, width = nodes[:-1][weak], np.diff(nodes)[weak]
+        mid = np.unique((lo[:, None] + width[:, None] * np.arange(1, SPLIT)[None, :] // SPLIT).ravel())
+        mid = mid[~np.isin(mid, nodes)]
         nodes = np.concatenate([nodes, mid])
         values = np.concatenate([values, bound(mid)])
         order = np.argsort(nodes, kind="stable")
@@ -166,14 +170,14 @@ def certify(bound: Callable[[np.ndarray], np.ndarray], w0: int, w1: int, moved: 
 
 class NodeBound:
     """The pair's separation at fine nodes along the directions found at a growing set of
-    anchor nodes, each kept fixed in the world, in each part's turning frame and in each of
-    ``frames`` that turns (the gap between two parts turns with the one that turns, or with
-    the carrier both ride on)."""
+    anchor nodes, each kept fixed in the world and in each of the ``turning`` frames (the
+    gap between two parts turns with the one that turns, or with the carrier both ride on);
+    ``still``: whether each part keeps one pose."""
 
     def __init__(self, pa: np.ndarray, pb: np.ndarray, poses_a: Poses, poses_b: Poses,
-                 frames: tuple[Poses, ...] = ()) -> None:
+                 turning: list[Poses], still: tuple[bool, bool]) -> None:
         self.pa, self.pb, self.poses_a, self.poses_b = pa, pb, poses_a, poses_b
-        self.turning = [p for p in (poses_a, poses_b, *frames) if np.ptp(p.rotate_z) > 0.0]
+        self.turning, self.still = turning, still
         self.anchors: list[tuple[int, np.ndarray]] = []
 
     def add(self, anchor: int, n: np.ndarray) -> None:
@@ -185,4 +189,16 @@ class NodeBound:
         for anchor, n in self.anchors:
             directions.append(n)
             directions += [turned(n, poses, anchor, nodes) for poses in self.turning]
-        return separation(self.pa, self.pb, self.poses_a, self.poses_b, nodes, directions)
+        out = np.full(len(nodes), -math.inf)
+        for n in directions:
+            lo = _support_at(self.pa, self.poses_a, nodes, n, self.still[0])[:, 0]
+            hi = _support_at(self.pb, self.poses_b, nodes, n, self.still[1])[:, 1]
+            out = np.maximum(out, lo - hi)
+        return out
+
+
+def _support_at(points: np.ndarray, poses: Poses, nodes: np.ndarray, n: np.ndarray, still: bool) -> np.ndarray:
+    """``support``, taken once for a part that keeps still along a fixed direction."""
+    if still and n.ndim == 1:
+        return np.broadcast_to(support(points, poses, nodes[:1], n), (len(nodes), 2))
+    return support(points, poses, nodes, n)

@@ -262,7 +262,7 @@ def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) ->
         return None
     bound = separation.NodeBound(separation.hull_points(pc.a.part.vertices),
                                  separation.hull_points(pc.b.part.vertices), grid.poses[pair.a], grid.poses[pair.b],
-                                 tuple(grid.frames[1:]))
+                                 grid.turning((pair.a, pair.b)), (grid.still(pair.a), grid.still(pair.b)))
     moved = np.concatenate([[0.0], np.cumsum(grid.motion_bound(pair.a, pair.b))])
     at: int | None = nearest
     for _ in range(SEPARATION_QUERIES):
