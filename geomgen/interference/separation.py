@@ -34,8 +34,9 @@ CONE_SPOKES = 8
 """Directions tried round the current one at each step of ``direction``."""
 START_INTERVALS = 16
 """Intervals ``certify`` first splits the range into (each split again while its bound falls short)."""
-SPLIT = 8
-"""Parts an interval whose bound falls short is split into (fewer rounds, of more phases each)."""
+SPLIT = 2
+"""Parts an interval whose bound falls short is split into (into 8, the planter took fewer
+rounds of more phases each, and no less time)."""
 MAX_NODES = 4096
 """Phases ``certify`` may bound along one set of directions before it gives up."""
 
