@@ -270,9 +270,11 @@ def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) ->
             return None                     # a direction from there already, and still short
         bound.add(at, separation.direction(bound.pa, bound.pb, *pc.mats(at)))
         apart = float(bound(np.array([at]))[0])
-        # the hulls meet there (a planet in its ring), or lie nearer than the parts: not convex there
-        if apart <= 0.0 or apart < certified_goal(pc.distance(at)):
-            return None
+        if apart <= 0.0:
+            return None                     # the hulls meet there (a planet in its ring)
+        d = pc.distance(at)
+        if d <= 0.0 or apart < certified_goal(d):
+            return None                     # the hulls lie nearer than the parts: not convex there
         best = min(pc.exact, key=lambda i: (pc.exact[i], i))
         low, at = separation.certify(bound, w0, w1, moved, certified_goal(pc.exact[best]))
         if at is None:

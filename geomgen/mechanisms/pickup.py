@@ -271,7 +271,7 @@ def _tray_parts(p: PickupParams, lay: Layout) -> tuple[list[Part], list[str]]:
     return [_block("gripped_block", p, lay.y_tip, zc), *fixed_parts], [q.name for q in fixed_parts]
 
 
-def _pose(p: PickupParams, lay: Layout, st: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+def _pose(lay: Layout, st: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """The four-bar's pose at the stages' arm angles ``st`` (``stage_values``)."""
     pose = solve_pose(lay.fb, st["psi"], lay.branch)
     if pose is None:
@@ -281,7 +281,7 @@ def _pose(p: PickupParams, lay: Layout, st: dict[str, np.ndarray]) -> dict[str, 
 
 def crank_angle(p: PickupParams, lay: Layout, phase_deg: np.ndarray) -> np.ndarray:
     """(n,) rad: the crank's angle at the phases (n,) deg, as ``pickup_motion`` turns it."""
-    return _pose(p, lay, stage_values(p, np.asarray(phase_deg, dtype=float)))["phi"]
+    return _pose(lay, stage_values(p, np.asarray(phase_deg, dtype=float)))["phi"]
 
 
 def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], kit: Kit | None, phase_deg: np.ndarray
@@ -293,7 +293,7 @@ def pickup_motion(p: PickupParams, lay: Layout, tray_parts: tuple[str, ...], kit
     ph = np.asarray(phase_deg, dtype=float)
     n = len(ph)
     st = stage_values(p, ph)
-    pose = _pose(p, lay, st)
+    pose = _pose(lay, st)
     zero = np.zeros(n)
     u = fb.arm_dir(st["psi"])
     psi_deg = np.degrees(st["psi"])
@@ -366,8 +366,8 @@ def build(p: PickupParams) -> Assembly:
     metrics, refs = pickup_metrics(p, lay.fb, lay.branch, lay.working)
     metrics["clamp"], failures = clamp_metrics(p, lay.fb, lay.branch)
     metrics["goals"] = {"clamp_holds_the_block": clamp_goal(metrics["clamp"])}
-    metrics["cylinder_I"] = drive_metrics(kit, np.degrees(crank_angle(p, lay, np.arange(0.0, 360.0, 0.25))) * DEG,
-                                          metrics["crank_swing_deg"], p.effector.supply_pressure)
+    crank_deg = np.degrees(crank_angle(p, lay, np.arange(0.0, 360.0, 0.25)))      # as the crank's poses hold it
+    metrics["cylinder_I"] = drive_metrics(kit, crank_deg * DEG, metrics["crank_swing_deg"], p.effector.supply_pressure)
     derived = {"branch": lay.branch, "frame_tilt_deg": -p.linkage.theta2,
                "stages_deg": {nme: [a, b] for nme, a, b in segs},
                "A_mm": list(lay.A), "E_pick_mm": list(map(float, lay.E_pick)),

@@ -21,8 +21,9 @@ from typing import Any
 GC_THRESHOLDS = (50_000, 20, 100)
 """The workers' garbage-collector thresholds (``gc.set_threshold``): a young collection every
 50 000 allocations rather than Python's 700.  An evaluation frees nearly all it makes by
-reference counting, so the collector's passes were a tenth of a pick-up evaluation and found
-little; what cycles remain are collected at the larger threshold."""
+reference counting, so the collector's passes took about a tenth of a pick-up evaluation (in
+one process, against none) and found little; what cycles remain are collected at the larger
+threshold."""
 
 
 class GaveUp(Exception):
