@@ -53,24 +53,36 @@ def fixed_axis(pa: Poses, pb: Poses) -> tuple[np.ndarray, np.ndarray] | None:
     dz = pa.translate[:, 2] - pb.translate[:, 2]
     if float(np.ptp(dz)) > AXIS_TOL_MM:
         return None
-    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
-    d = pb.translate[:, :2] - pa.translate[:, :2]
-    t = np.column_stack([ca * d[:, 0] + sa * d[:, 1], -sa * d[:, 0] + ca * d[:, 1]])   # b's origin in a
-    c = ca * cb + sa * sb                                          # b's turn seen from a: cos, sin
-    s = ca * sb - sa * cb
-    # c_a - R(phi) c_b = t at every phase: fitted at up to FIT_PHASES of them, then checked at all
-    pick = np.unique(np.linspace(0, len(c) - 1, min(len(c), FIT_PHASES)).astype(int))
+    n = len(pa.rotate_z)
+    pick = np.unique(np.linspace(0, n - 1, min(n, FIT_PHASES)).astype(int))
+    c, s, t = _seen_from(pa, pb, pick)
+    # c_a - R(phi) c_b = t at every phase: fitted at up to FIT_PHASES of them, then checked at
+    # those (most pairs fail there) and at all
     m = np.zeros((2 * len(pick), 4))
-    m[0::2, 0], m[0::2, 2], m[0::2, 3] = 1.0, -c[pick], s[pick]
-    m[1::2, 1], m[1::2, 2], m[1::2, 3] = 1.0, -s[pick], -c[pick]
-    x = np.linalg.lstsq(m, t[pick].reshape(-1), rcond=None)[0]
+    m[0::2, 0], m[0::2, 2], m[0::2, 3] = 1.0, -c, s
+    m[1::2, 1], m[1::2, 2], m[1::2, 3] = 1.0, -s, -c
+    x = np.linalg.lstsq(m, t.reshape(-1), rcond=None)[0]
     if not np.all(np.isfinite(x)):
         return None
-    ra = x[0] - (c * x[2] - s * x[3]) - t[:, 0]
-    rb = x[1] - (s * x[2] + c * x[3]) - t[:, 1]
-    if max(float(np.abs(ra).max(initial=0.0)), float(np.abs(rb).max(initial=0.0))) > AXIS_TOL_MM:
-        return None
+    for at in (pick, None):
+        c, s, t = _seen_from(pa, pb, at)
+        ra = x[0] - (c * x[2] - s * x[3]) - t[:, 0]
+        rb = x[1] - (s * x[2] + c * x[3]) - t[:, 1]
+        if max(float(np.abs(ra).max(initial=0.0)), float(np.abs(rb).max(initial=0.0))) > AXIS_TOL_MM:
+            return None
     return x[:2], x[2:]
+
+
+def _seen_from(pa: Poses, pb: Poses, at: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(cos, sin) of b's turn seen from a, each (m,), and b's origin in a's frame (m, 2), mm, at
+    the phases ``at`` (all where None)."""
+    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
+    ta, tb = pa.translate[:, :2], pb.translate[:, :2]
+    if at is not None:
+        ca, sa, cb, sb, ta, tb = ca[at], sa[at], cb[at], sb[at], ta[at], tb[at]
+    d = tb - ta
+    t = np.column_stack([ca * d[:, 0] + sa * d[:, 1], -sa * d[:, 0] + ca * d[:, 1]])
+    return ca * cb + sa * sb, ca * sb - sa * cb, t
 
 
 def rz_boxes(vertices: np.ndarray, faces: np.ndarray, axis: np.ndarray, dz: float = 0.0) -> np.ndarray:
