@@ -13,7 +13,7 @@ small matrix product.
 Between two phases with bounds v_i and v_j the distance is at least (v_i + v_j - D) / 2,
 D the motion bound over the interval (as ``advancement.interval_bound``).  ``certify`` splits
 the intervals whose bound falls short of the goal, down to the fine step, and returns the
-least bound over the range, or the node where no halving helps: there the sweep measures the
+least bound over the range, or the node where no further split helps: there the sweep measures the
 distance and adds the direction across the gap at that phase.
 """
 from __future__ import annotations
@@ -28,8 +28,8 @@ from geomgen.mechanisms.assembly import Poses
 from geomgen.memo import by_identity
 
 CONE_STEPS_RAD = (0.2, 0.05, 0.0125, 0.003, 0.0008)
-"""Angular steps of ``direction``'s search about its first guess, rad (the last loses at
-most about 3e-7 of the distance)."""
+"""Angular steps of ``direction``'s search about its first guess, rad (on convex parts it ends
+within 1e-3 of their distance, ``tests/test_separation.py``; the certificate needs 2e-2)."""
 CONE_SPOKES = 8
 """Directions tried round the current one at each step of ``direction``."""
 START_INTERVALS = 16
