@@ -147,8 +147,8 @@ def turn_range(pa: Poses, pb: Poses) -> tuple[float, float]:
     """(least, greatest) angle (rad, unwrapped) b turns through seen from a over the poses given,
     each widened by the largest turn between two of them (b's turn between two samples stays
     within that of the samples either side by less than a step: the motion bound's assumption)."""
-    (ca, sa), (cb, sb) = pa.cos_sin, pb.cos_sin
-    psi = np.unwrap(np.arctan2(ca * sb - sa * cb, ca * cb + sa * sb))
+    c, s, _ = _seen_from(pa, pb)
+    psi = np.unwrap(np.arctan2(s, c))
     step = float(np.abs(np.diff(psi)).max(initial=0.0))
     return float(psi.min()) - step, float(psi.max()) + step
 

@@ -72,13 +72,16 @@ def turned(n: np.ndarray, poses: Poses, anchor: int, nodes: np.ndarray) -> np.nd
 
 
 def separation(pa: np.ndarray, pb: np.ndarray, poses_a: Poses, poses_b: Poses, nodes: np.ndarray,
-               directions: list[np.ndarray]) -> np.ndarray:
+               directions: list[np.ndarray], still: tuple[bool, bool] = (False, False)) -> np.ndarray:
     """(m,) mm: the best separation of part a from part b along any of ``directions`` (each
     (3,) or (m, 3) per node, pointing from b towards a) at the fine ``nodes``: a lower bound on
-    their distance."""
+    their distance; ``still``: whether each part keeps one pose (its support along a fixed
+    direction is then taken once)."""
     out = np.full(len(nodes), -math.inf)
     for n in directions:
-        out = np.maximum(out, support(pa, poses_a, nodes, n)[:, 0] - support(pb, poses_b, nodes, n)[:, 1])
+        lo = _support_at(pa, poses_a, nodes, n, still[0])[:, 0]
+        hi = _support_at(pb, poses_b, nodes, n, still[1])[:, 1]
+        out = np.maximum(out, lo - hi)
     return out
 
 
@@ -190,12 +193,7 @@ class NodeBound:
         for anchor, n in self.anchors:
             directions.append(n)
             directions += [turned(n, poses, anchor, nodes) for poses in self.turning]
-        out = np.full(len(nodes), -math.inf)
-        for n in directions:
-            lo = _support_at(self.pa, self.poses_a, nodes, n, self.still[0])[:, 0]
-            hi = _support_at(self.pb, self.poses_b, nodes, n, self.still[1])[:, 1]
-            out = np.maximum(out, lo - hi)
-        return out
+        return separation(self.pa, self.pb, self.poses_a, self.poses_b, nodes, directions, self.still)
 
 
 def _support_at(points: np.ndarray, poses: Poses, nodes: np.ndarray, n: np.ndarray, still: bool) -> np.ndarray:

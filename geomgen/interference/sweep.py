@@ -205,18 +205,18 @@ def _verdict(pair: PairSpec, pc: "PairState", grid: Grid) -> PairResult:
         return PairResult(pair.a, pair.b, pair.kind, pc.exact[best], float(grid.fine[best]), False,
                           queries=pc.q, phases_evaluated=pc.evaluated())
     w0, w1 = _walk_range(pair, grid)
+    nearest = _nearest(pc, grid, w0, w1)            # where the parts' boxes are nearest
     if not pc.moving_z and pc.overlap_z is None:
         # every slab of one part is apart in z from every slab of the other, and stays so:
         # where they are nearest in x-y the distance is the z gap
-        nearest = _nearest(pc, grid, w0, w1)
         d = pc.distance(nearest)
         if d - pc.z_floor <= refine_tolerance(d):
             return PairResult(pair.a, pair.b, pair.kind, d, float(grid.fine[nearest]), False,
                               certified_min_mm=min(pc.z_floor, d), queries=pc.q, phases_evaluated=pc.evaluated())
-    turned = _turned(pair, pc, grid, w0, w1)
+    turned = _turned(pair, pc, grid, w0, w1, nearest)
     if turned is not None:
         return turned
-    apart = _separated(pair, pc, grid, w0, w1)
+    apart = _separated(pair, pc, grid, w0, w1, nearest)
     if apart is not None:
         return apart
     # where the images bound the pair (a floor above 0) but not at the phase their boxes are
@@ -251,13 +251,13 @@ SEPARATION_QUERIES = 4
 """Distance queries that certification may spend, each adding the direction at its phase."""
 
 
-def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> PairResult | None:
+def _separated(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int, nearest: int) -> PairResult | None:
     """The verdict on two parts that stay far apart, certified by their separation along the
-    directions across the gap where they are nearest (``separation``), or None: parts that
-    come near, or whose near features are not convex (the hulls' distance falls short)."""
+    directions across the gap from where their boxes are nearest (``nearest``, a fine node;
+    ``separation``), or None: parts that come near, or whose near features are not convex
+    (the hulls' distance falls short)."""
     if pair.kind in ("mesh", "joint"):
         return None
-    nearest = _nearest(pc, grid, w0, w1)
     if pc.bound(nearest) < SEPARATED_MM or _boxed(grid, pair, min(nearest // grid.k, len(grid.phases) - 1)):
         return None
     bound = separation.NodeBound(separation.hull_points(pc.a.part.vertices),
@@ -307,15 +307,14 @@ TURN_NODES = 40
 need more than about this many nodes to certify it."""
 
 
-def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int) -> PairResult | None:
+def _turned(pair: PairSpec, pc: "PairState", grid: Grid, w0: int, w1: int, nearest: int) -> PairResult | None:
     """The verdict on two parts of which one only turns about an axis fixed in the other, or
     orbits it on a carrier, where their images about that axis (``revolution``) certify the
-    distance measured where their boxes are nearest; else None, with that bound kept as the
+    distance measured where their boxes are nearest (``nearest``); else None, with that bound kept as the
     pair's floor for the walks.  Tried only where the walk would be long: a turn seen from far
     off, against the tolerance."""
     if pc.moving_z or pair.kind == "mesh":
         return None
-    nearest = _nearest(pc, grid, w0, w1)
     near = pc.bound(nearest)
     moved = float(grid.motion_bound(pair.a, pair.b)[w0:w1].sum())
     if near <= 0.0 or moved < TURN_NODES * refine_tolerance(near):

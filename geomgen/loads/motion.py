@@ -61,12 +61,9 @@ class Kinematics:
     def point(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> tuple[np.ndarray, ...]:
         """(position, velocity, acceleration), each (n, 2) in m, m/s, m/s^2, of a point fixed in
         ``part`` at ``local_mm`` (its frame, mm; (2,) or (n, 2) for a point that moves in it)."""
-        c, s, tx, ty = self.stacked(part)
-        xy = np.asarray(local_mm, dtype=float)
-        x, y = (xy[0], xy[1]) if xy.ndim == 1 else (xy[:, 0], xy[:, 1])
-        xs = np.stack([c * x - s * y + tx, s * x + c * y + ty], axis=-1) * 1e-3     # (3, n, 2) m
+        before, at, after = (self._row(part, local_mm, k) for k in range(3))
         h = self.h
-        return xs[1], (xs[2] - xs[0]) / (2 * h), (xs[2] - 2 * xs[1] + xs[0]) / h ** 2
+        return at, (after - before) / (2 * h), (after - 2 * at + before) / h ** 2
 
     def position(self, part: str, local_mm: tuple[float, float] | np.ndarray) -> np.ndarray:
         """(n, 2) m: ``point``'s position alone, of the point of ``part`` at ``local_mm``."""
